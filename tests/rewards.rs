@@ -148,6 +148,56 @@ fn potential_based_reward() {
 }
 
 #[test]
+fn three_levels_reward_the_sub_hierarchy() {
+    let mut m = mdp("task mid = F phi1 & F phi2; task main = F mid;", Reward::Paper);
+    let mut rng = StdRng::seed_from_u64(0);
+    m.reset_with(|g| g.set_cell(1, 3));
+    // [phi1, phi2, mid, main]. From main's state 0, C = {mid}; mid's sub-hierarchy (mid,
+    // phi1, phi2) changes state on A | B (phi1 accepts) or C (phi2 moves), so D = A | B | C:
+    // at (1,2), max(0.5, -9.5, -3.5). main does not move: no sparse term.
+    assert_eq!(m.automaton_states(), [0, 0, 0, 0]);
+    let t = m.step(&DOWN, &mut rng);
+    assert_eq!(t.sparse, 0.0);
+    assert!(close(t.reward, 0.2 * 0.5), "{t:?}");
+    // phi1 accepts and mid moved: only phi2 can change now, on C. At (1,3): C = -2.5.
+    let t = m.step(&UP, &mut rng);
+    assert!(close(t.reward, 0.2 * -2.5), "{t:?}");
+    for _ in 0..3 {
+        m.step(&UP, &mut rng);
+    }
+    for _ in 0..5 {
+        m.step(&RIGHT, &mut rng);
+    }
+    for _ in 0..4 {
+        m.step(&DOWN, &mut rng);
+    }
+    // (6,2), phi2 past C: D = D. Entering D at (6,1) accepts phi2, then mid, then main.
+    let t = m.step(&DOWN, &mut rng);
+    assert!(t.success && t.end.terminated, "{t:?}");
+    assert!(close(t.reward, 1.0 + 0.2 * 0.5), "{t:?}");
+}
+
+#[test]
+fn acceptance_reward_pays_only_at_acceptance() {
+    let gamma = 0.99;
+    let mut m = mdp("task main = F phi1 & F phi2;", Reward::Acceptance { gamma });
+    let mut rng = StdRng::seed_from_u64(0);
+    m.reset_with(|g| g.set_cell(1, 3));
+    // The same Φ as the potential-based reward, but main leaving 0 pays nothing.
+    let t = m.step(&DOWN, &mut rng);
+    assert_eq!((t.sparse, t.root_edge), (0.0, (0, 1)));
+    assert!(close(t.reward, gamma * -0.7 + 0.1), "{t:?}");
+    // phi1 done, phi2 past C, main in 1: entering D at (6,1) accepts; Φ' = 0, sparse term 1.
+    m.reset_with(|g| g.set_cell(6, 2));
+    m.set_automaton_states(&[1, 1, 1]);
+    // Φ(s̃) at (6,2) with main in 1 (C = {phi2}, phi2 in 1, D = D): D = 1.5 - 2, Φ = -0.1.
+    let t = m.step(&DOWN, &mut rng);
+    assert!(t.success && t.end.terminated);
+    assert!(close(t.reward, 1.0 + gamma * 0.0 - (-0.1)), "{t:?}");
+    assert_eq!(t.sparse, 1.0);
+}
+
+#[test]
 fn horizon_truncates_and_trap_terminates() {
     let mut m = mdp("task main = F phi1 & F phi2;", Reward::Paper);
     let mut rng = StdRng::seed_from_u64(0);

@@ -11,8 +11,11 @@
 //!   where C is the set of children named in the guards that leave q_h for another non-trap
 //!   state, and D^{q_C} the guard of the letters on which the product of C's automata, in
 //!   states q_C, leaves q_C without any component entering its trap (a component that already
-//!   accepts stays: its guard to itself is `true`). Children must be flat (depth 2, the paper's
-//!   case; deeper hierarchies are refused);
+//!   accepts stays: its guard to itself is `true`). Deeper hierarchies (SPEC 7 leaves the
+//!   definition to us): C's sub-hierarchy is C and every task beneath it, and D^{q_C} is the
+//!   set of letters of the predicates beneath C on which that sub-hierarchy, stepped
+//!   bottom-up as in a real step, changes some state with no task of C entering its trap. At
+//!   depth 2 the sub-hierarchy is C itself, so this is equation 11 exactly;
 //! - potential-based (Ng, Harada and Russell): r = 1[the root (flat: the automaton) leaves its
 //!   state for another non-trap state] + γ·Φ(s̃') − Φ(s̃), with Φ(s̃) = w·ρ(s, D) computed from
 //!   s̃'s own automaton states (D^q flat, D^{q_C} hierarchical), and Φ = 0 once the root accepts.
@@ -20,15 +23,18 @@
 //! An episode ends when the root accepts (success), when the root enters its trap (failure;
 //! switchable), or at the horizon (truncated).
 
-use std::collections::HashMap;
-
 use rand::rngs::StdRng;
+use rustc_hash::FxHashMap;
 
 use super::env::{Env, StepEnd};
 use crate::artifact::Artifact;
 use crate::automaton::{task_order, Guard, TaskAutomaton};
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, PredId, Predicate};
+
+/// The most predicates beneath a hierarchy's root for the dense term (its guards are built
+/// from truth tables over them).
+pub const MAX_DENSE_PREDICATES: usize = 16;
 
 /// Which reward the MDP pays.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,6 +43,13 @@ pub enum Reward {
     Paper,
     /// Potential-based shaping with discount `gamma`.
     Potential {
+        /// The learner's discount.
+        gamma: f64,
+    },
+    /// The same shaping over a sparse reward paid once, when the root accepts: its optimal
+    /// policies are those of "accept as soon as possible", so they take shortest paths (the
+    /// progress-paying variants can prefer detours that collect more progress).
+    Acceptance {
         /// The learner's discount.
         gamma: f64,
     },
@@ -107,7 +120,10 @@ pub struct Mdp<E: Env> {
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
     progress: Vec<Guard>,
-    dense: HashMap<Vec<u32>, DenseGuard>,
+    /// D^{q_C} by the tuple's mixed-radix index.
+    dense: FxHashMap<u64, DenseGuard>,
+    /// The number of states of each automaton, in `order`.
+    radix: Vec<u64>,
     potential: f64,
     settings: Settings,
     steps: usize,
@@ -138,21 +154,28 @@ impl<E: Env> Mdp<E> {
             position[t] = i;
         }
         let hierarchical = tasks[root].atoms.iter().any(|a| matches!(a, Atom::Task(_)));
-        if hierarchical {
-            for a in &tasks[root].atoms {
-                if let Atom::Task(c) = a {
-                    if tasks[c.index()].atoms.iter().any(|a| matches!(a, Atom::Task(_))) {
-                        return Err(Error::new(
-                            ErrorKind::Usage,
-                            format!(
-                                "task `{}` is more than two levels deep; the hierarchical reward supports depth 2",
-                                artifact.tasks[root].name
-                            ),
-                        )
-                        .with_help("train on its flat composition (`tlc compile --flat`)"));
-                    }
-                }
-            }
+        let radix: Vec<u64> = order.iter().map(|&t| tasks[t].automaton.len() as u64).collect();
+        let too_large = |what: String| {
+            Error::new(ErrorKind::TooLarge, what)
+                .with_help("train on its flat composition (`tlc compile --flat`)")
+        };
+        if radix.iter().try_fold(1u64, |p, &r| p.checked_mul(r)).is_none() {
+            return Err(too_large(format!(
+                "the automata of task `{}` have more state combinations than 2^64",
+                artifact.tasks[root].name
+            )));
+        }
+        let leaf_preds = order[..order.len() - 1]
+            .iter()
+            .flat_map(|&t| tasks[t].atoms.iter())
+            .filter(|a| matches!(a, Atom::Pred(_)))
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        if hierarchical && leaf_preds > MAX_DENSE_PREDICATES {
+            return Err(too_large(format!(
+                "the sub-tasks of `{}` read {leaf_preds} predicates; the hierarchical reward's dense term supports at most {MAX_DENSE_PREDICATES}",
+                artifact.tasks[root].name
+            )));
         }
         let n = order.len();
         let progress = (0..tasks[root].automaton.len() as u32)
@@ -171,7 +194,8 @@ impl<E: Env> Mdp<E> {
             states: vec![0; n],
             previous: vec![0; n],
             hierarchical,
-            dense: HashMap::new(),
+            dense: FxHashMap::default(),
+            radix,
             potential: 0.0,
             settings,
             steps: 0,
@@ -204,8 +228,10 @@ impl<E: Env> Mdp<E> {
     }
 
     /// Sets the automaton states (for sub-policy extraction and search).
+    /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
+        self.potential = self.phi();
     }
 
     /// Whether the root accepts.
@@ -301,17 +327,21 @@ impl<E: Env> Mdp<E> {
         let sparse = f64::from(u8::from(left));
         let (reward, sparse, dense) = match self.settings.reward {
             Reward::Paper if self.hierarchical => {
-                let dense = self.settings.w * self.dense_rho(&self.previous.clone());
+                let dense = self.settings.w * self.dense_rho(true);
                 (sparse + dense, sparse, dense)
             }
             Reward::Paper => {
                 let dense = self.flat_rho(q);
                 (dense, 0.0, dense)
             }
-            Reward::Potential { gamma } => {
+            Reward::Potential { gamma } | Reward::Acceptance { gamma } => {
                 let next = self.phi();
                 let dense = gamma * next - self.potential;
                 self.potential = next;
+                let sparse = match self.settings.reward {
+                    Reward::Acceptance { .. } => f64::from(u8::from(self.root_accepts())),
+                    _ => sparse,
+                };
                 (sparse + dense, sparse, dense)
             }
         };
@@ -335,7 +365,7 @@ impl<E: Env> Mdp<E> {
             return 0.0;
         }
         let rho = if self.hierarchical {
-            self.dense_rho(&self.states.clone())
+            self.dense_rho(false)
         } else {
             self.flat_rho(self.states[self.order.len() - 1])
         };
@@ -355,20 +385,27 @@ impl<E: Env> Mdp<E> {
         )
     }
 
-    /// ρ at the current state of D^{q_C} for the automaton states `states`.
-    fn dense_rho(&mut self, states: &[u32]) -> f64 {
-        if !self.dense.contains_key(states) {
+    /// ρ at the current state of D^{q_C} for the automaton states before the move
+    /// (`previous`) or now; guards are computed once per tuple and cached.
+    fn dense_rho(&mut self, previous: bool) -> f64 {
+        let states = if previous { &self.previous } else { &self.states };
+        let key = states.iter().zip(&self.radix).fold(0u64, |k, (&q, &r)| k * r + u64::from(q));
+        if !self.dense.contains_key(&key) {
             let g = self.dense_guard(states);
-            self.dense.insert(states.to_vec(), g);
+            self.dense.insert(key, g);
         }
-        let g = &self.dense[states];
+        let g = &self.dense[&key];
         guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max)
     }
 
+    /// D^{q_C}: the letters of the predicates beneath C on which the sub-hierarchy below C
+    /// (C and every task under it, stepped bottom-up as in a real step) leaves `states`
+    /// without any task of C entering its trap.
     fn dense_guard(&self, states: &[u32]) -> DenseGuard {
         let last = self.order.len() - 1;
         let root = &self.tasks[self.order[last]];
         let q = states[last];
+        let mut below = vec![false; self.tasks.len()];
         let mut children: Vec<usize> = Vec::new();
         for e in root.automaton.edges() {
             if e.from != q || e.to == q || root.automaton.trap() == Some(e.to) {
@@ -378,47 +415,54 @@ impl<E: Env> Mdp<E> {
                 for (bit, _) in cube.literals() {
                     if let Atom::Task(c) = root.atoms[bit] {
                         children.push(c.index());
+                        below[c.index()] = true;
                     }
                 }
             }
         }
-        children.sort_unstable();
-        children.dedup();
-        let mut preds: Vec<PredId> = children
+        for &t in self.order[..last].iter().rev() {
+            if below[t] {
+                for a in &self.tasks[t].atoms {
+                    if let Atom::Task(c) = a {
+                        below[c.index()] = true;
+                    }
+                }
+            }
+        }
+        let members: Vec<usize> = (0..last).filter(|&i| below[self.order[i]]).collect();
+        let mut preds: Vec<PredId> = members
             .iter()
-            .flat_map(|&c| {
-                self.tasks[c].atoms.iter().map(|a| match a {
-                    Atom::Pred(p) => *p,
-                    Atom::Task(_) => unreachable!("children are flat"),
-                })
+            .flat_map(|&i| self.tasks[self.order[i]].atoms.iter())
+            .filter_map(|a| match a {
+                Atom::Pred(p) => Some(*p),
+                Atom::Task(_) => None,
             })
             .collect();
         preds.sort_unstable();
         preds.dedup();
-        let letters = 1u32 << preds.len();
-        let accepts: Vec<bool> = (0..letters)
+        let mut next = states.to_vec();
+        let accepts: Vec<bool> = (0..1u32 << preds.len())
             .map(|l| {
-                let mut leaves = false;
-                for &c in &children {
-                    let task = &self.tasks[c];
-                    let qc = states[self.position[c]];
-                    let own: u32 = task
-                        .atoms
-                        .iter()
-                        .enumerate()
-                        .map(|(bit, a)| {
-                            let Atom::Pred(p) = a else { unreachable!() };
-                            let i = preds.binary_search(p).expect("collected");
-                            (l >> i & 1) << bit
-                        })
-                        .sum();
-                    let next = task.automaton.dfa().step(qc, own);
-                    if task.automaton.trap() == Some(next) {
-                        return false;
+                for &i in &members {
+                    let task = &self.tasks[self.order[i]];
+                    let mut letter = 0u32;
+                    for (bit, atom) in task.atoms.iter().enumerate() {
+                        let on = match atom {
+                            Atom::Pred(p) => {
+                                l >> preds.binary_search(p).expect("collected") & 1 == 1
+                            }
+                            Atom::Task(c) => self.tasks[c.index()]
+                                .automaton
+                                .is_accepting(next[self.position[c.index()]]),
+                        };
+                        letter |= u32::from(on) << bit;
                     }
-                    leaves |= next != qc;
+                    next[i] = task.automaton.dfa().step(states[i], letter);
                 }
-                leaves
+                let trapped = children
+                    .iter()
+                    .any(|&c| self.tasks[c].automaton.trap() == Some(next[self.position[c]]));
+                !trapped && members.iter().any(|&i| next[i] != states[i])
             })
             .collect();
         DenseGuard { preds, guard: Guard::from_letters(&accepts) }

@@ -22,6 +22,8 @@ pub enum RewardName {
     Paper,
     /// Potential-based shaping (SPEC 7), with the learner's discount.
     Potential,
+    /// Potential-based shaping over a reward paid only at acceptance.
+    Acceptance,
 }
 
 /// The augmented MDP's settings in a config.
@@ -116,6 +118,7 @@ impl GridConfig {
         let reward = match self.mdp.reward {
             RewardName::Paper => Reward::Paper,
             RewardName::Potential => Reward::Potential { gamma: self.q.gamma },
+            RewardName::Acceptance => Reward::Acceptance { gamma: self.q.gamma },
         };
         Settings {
             w: self.mdp.w,
@@ -147,6 +150,8 @@ pub struct Summary {
     pub optimality_gap_mean: f64,
     /// Policy updates made.
     pub updates: u64,
+    /// Every evaluation episode: start, success, length and the shortest length.
+    pub evaluation: Vec<qlearn::Episode>,
 }
 
 /// Trains on `artifact`'s task `root` and writes the run directory `out`; `progress` sees each
@@ -202,6 +207,7 @@ pub fn train_grid(
         episode_length_std: ls,
         optimality_gap_mean: mean_std(&gaps).0,
         updates: config.q.updates,
+        evaluation: episodes,
     };
     write_run(out, config, &rows, &summary, &q)?;
     Ok(summary)
