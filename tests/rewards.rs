@@ -129,9 +129,11 @@ fn flat_reward_of_equation_7() {
     let t = m.step(&DOWN, &mut rng);
     assert!(close(t.reward, 0.5), "{t:?}");
     assert_eq!(t.sparse, 0.0, "equation 7 has no sparse term");
+    assert_eq!(t.witness.map(|(p, positive)| (p.index(), positive)), Some((0, true)), "A");
     // Now A is done: D^q = C. Staying at (1,2): C = 1.5 - 5.
     let t = m.step(&STAY, &mut rng);
     assert!(close(t.reward, -3.5), "{t:?}");
+    assert_eq!(t.witness.map(|(p, positive)| (p.index(), positive)), Some((2, true)), "C");
 }
 
 #[test]

@@ -88,3 +88,123 @@ fn configs_are_checked_before_training() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+fn summary(out: &std::path::Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// SPEC 10 on the grid: both variants at 100% success with zero optimality gap, over 3 seeds,
+/// with configs/grid-shortest.toml (the paper's settings do not get there: see that file).
+#[test]
+fn grid_results_reach_the_optimum() {
+    let cfg = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/grid-shortest.toml");
+    for spec in ["fixtures/specs/grid.tl", "fixtures/specs/grid_flat.tl"] {
+        for seed in ["0", "1", "2"] {
+            let out = dir(&format!("spec10-{}-{seed}", spec.len()));
+            let o = tlc(&[
+                "train",
+                "--env",
+                "grid",
+                "--fsa",
+                spec,
+                "--config",
+                cfg.to_str().unwrap(),
+                "--seed",
+                seed,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+            let s = summary(&out);
+            assert_eq!(s["hierarchical"], spec == "fixtures/specs/grid.tl");
+            assert_eq!(s["success_rate"], 1.0, "{spec} seed {seed}");
+            for e in s["evaluation"].as_array().unwrap() {
+                assert_eq!(e["length"], e["optimal"], "{spec} seed {seed}: {e}");
+            }
+            assert_eq!(s["optimality_gap_mean"], 0.0);
+        }
+    }
+}
+
+#[test]
+fn runs_have_plots_and_the_reward_trace_adds_up_to_the_returns() {
+    let cfg = config(SMALL);
+    let (out, trace) = (dir("plots"), dir("trace.jsonl"));
+    let mut args = vec!["train", "--env", "grid", "--fsa", "fixtures/specs/grid.tl"];
+    args.extend(["--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    args.extend(["--trace-rewards", trace.to_str().unwrap()]);
+    let o = tlc(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    for png in ["learning_curve.png", "trajectories.png", "arrow_maps.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 1000, "{png}");
+    }
+    // One line a step; the episodes that ended in the first 2000 updates have the mean return
+    // of the first metrics row.
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let steps: Vec<serde_json::Value> =
+        text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(steps.len(), 20000);
+    let (mut returns, mut ret) = (Vec::new(), 0.0);
+    for s in &steps[..2000] {
+        let r = s["reward"].as_f64().unwrap();
+        let (sparse, dense) = (s["sparse"].as_f64().unwrap(), s["dense"].as_f64().unwrap());
+        assert!((r - sparse - dense).abs() < 1e-12, "{s}");
+        assert_eq!(s["states_before"].as_array().unwrap().len(), 3);
+        ret += r;
+        if s["terminated"] == true || s["truncated"] == true {
+            returns.push(ret);
+            ret = 0.0;
+        }
+    }
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let first: Vec<f64> =
+        metrics.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first[2], returns.len() as f64, "episodes in the first row");
+    let mean = returns.iter().sum::<f64>() / returns.len() as f64;
+    assert!((first[6] - mean).abs() < 1e-9, "{} vs {mean}", first[6]);
+    // literals name predicates of the spec
+    assert!(steps.iter().all(|s| s["literal"].is_null()
+        || ["A", "B", "C", "D", "!A", "!B", "!C", "!D"].contains(&s["literal"].as_str().unwrap())));
+
+    // tlc plot overlays runs
+    let png = dir("overlay.png");
+    let o =
+        tlc(&["plot", out.to_str().unwrap(), out.to_str().unwrap(), "-o", png.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    // without a font, plots are drawn without text
+    let bare = dir("bare.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_tlc"))
+        .args(["plot", out.to_str().unwrap(), "-o", bare.to_str().unwrap()])
+        .env("TLC_FONT", "none")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&bare).unwrap().starts_with(b"\x89PNG"));
+    let o = tlc(&["plot", dir("nowhere").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("metrics.csv"));
+}
+
+#[test]
+fn arrow_states_are_checked() {
+    let cfg = config("[q]\nupdates = 1000\n[plot]\narrow_states = [[0, 0]]\n");
+    let o = train_grid(&cfg, None, &dir("arrows"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("plot.arrow_states: [0, 0]"));
+}
+
+#[test]
+fn demo_prints_the_table_and_writes_the_plots() {
+    let out = dir("demo");
+    let o = tlc(&["demo", "--seeds", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("| shortest | hierarchical | 1.00 |"), "{table}");
+    assert!(table.contains("| shortest | flat | 1.00 |"), "{table}");
+    for f in ["learning_curves_paper.png", "learning_curves_shortest.png"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    assert!(out.join("paper-flat-seed0/summary.json").exists());
+}

@@ -93,7 +93,13 @@ pub struct Transition {
     pub success: bool,
     /// The root's state before and after the step.
     pub root_edge: (u32, u32),
+    /// The literal whose robustness the dense term's ρ is (ρ of the next state's Φ for the
+    /// shaped rewards); `None` when a constant guard gave it.
+    pub witness: Option<Literal>,
 }
+
+/// A predicate literal: the predicate, and whether it is positive.
+pub type Literal = (PredId, bool);
 
 /// The dense guard of a hierarchical state: D^{q_C} over `preds` (bit i is `preds[i]`).
 #[derive(Clone, Debug)]
@@ -222,6 +228,17 @@ impl<E: Env> Mdp<E> {
         &self.states
     }
 
+    /// The task ids of the automata, in the order of `automaton_states` (children before
+    /// parents, the root last).
+    pub fn task_ids(&self) -> &[usize] {
+        &self.order
+    }
+
+    /// The automaton states before the last step.
+    pub fn previous_automaton_states(&self) -> &[u32] {
+        &self.previous
+    }
+
     /// The number of states of each automaton, in the same order.
     pub fn automaton_sizes(&self) -> Vec<usize> {
         self.order.iter().map(|&t| self.tasks[t].automaton.len()).collect()
@@ -231,13 +248,19 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
-        self.potential = self.phi();
+        self.potential = self.phi().0;
     }
 
     /// Whether the root accepts.
     pub fn root_accepts(&self) -> bool {
         let last = self.order.len() - 1;
         self.tasks[self.order[last]].automaton.is_accepting(self.states[last])
+    }
+
+    /// Whether the root accepts in the automaton-state tuple `states`.
+    pub fn is_accepting_tuple(&self, states: &[u32]) -> bool {
+        let last = self.order.len() - 1;
+        self.tasks[self.order[last]].automaton.is_accepting(states[last])
     }
 
     fn root_in_trap(&self) -> bool {
@@ -306,7 +329,7 @@ impl<E: Env> Mdp<E> {
         self.states.iter_mut().for_each(|s| *s = 0);
         self.evaluate_predicates();
         self.move_automata();
-        self.potential = self.phi();
+        self.potential = self.phi().0;
         StepEnd {
             terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_in_trap()),
             truncated: false,
@@ -325,17 +348,22 @@ impl<E: Env> Mdp<E> {
         let (q, q2) = (self.previous[last], self.states[last]);
         let left = q2 != q && root.trap() != Some(q2);
         let sparse = f64::from(u8::from(left));
+        let witness;
         let (reward, sparse, dense) = match self.settings.reward {
             Reward::Paper if self.hierarchical => {
-                let dense = self.settings.w * self.dense_rho(true);
+                let (rho, lit) = self.dense_rho(true);
+                witness = lit;
+                let dense = self.settings.w * rho;
                 (sparse + dense, sparse, dense)
             }
             Reward::Paper => {
-                let dense = self.flat_rho(q);
+                let (dense, lit) = self.flat_rho(q);
+                witness = lit;
                 (dense, 0.0, dense)
             }
             Reward::Potential { gamma } | Reward::Acceptance { gamma } => {
-                let next = self.phi();
+                let (next, lit) = self.phi();
+                witness = lit;
                 let dense = gamma * next - self.potential;
                 self.potential = next;
                 let sparse = match self.settings.reward {
@@ -355,39 +383,42 @@ impl<E: Env> Mdp<E> {
             end: StepEnd { terminated, truncated },
             success,
             root_edge: (q, q2),
+            witness,
         }
     }
 
     /// Φ of the current state: w·ρ(s, D) from the current automaton states, 0 once the root
     /// accepts.
-    fn phi(&mut self) -> f64 {
+    fn phi(&mut self) -> (f64, Option<Literal>) {
         if self.root_accepts() {
-            return 0.0;
+            return (0.0, None);
         }
-        let rho = if self.hierarchical {
+        let (rho, lit) = if self.hierarchical {
             self.dense_rho(false)
         } else {
             self.flat_rho(self.states[self.order.len() - 1])
         };
-        self.settings.w * rho
+        (self.settings.w * rho, lit)
     }
 
     /// ρ at the current state of D^q of the (flat) root in state q.
-    fn flat_rho(&self, q: u32) -> f64 {
+    fn flat_rho(&self, q: u32) -> (f64, Option<Literal>) {
         let root = &self.tasks[self.order[self.order.len() - 1]];
-        guard_rho(
+        let pred = |bit: usize| match root.atoms[bit] {
+            Atom::Pred(p) => p,
+            Atom::Task(_) => unreachable!("a flat root reads predicates"),
+        };
+        let (rho, lit) = guard_rho(
             &self.progress[q as usize],
-            |bit| match root.atoms[bit] {
-                Atom::Pred(p) => self.rho[p.index()],
-                Atom::Task(_) => unreachable!("a flat root reads predicates"),
-            },
+            |bit| self.rho[pred(bit).index()],
             self.settings.rho_max,
-        )
+        );
+        (rho, lit.map(|(bit, positive)| (pred(bit), positive)))
     }
 
     /// ρ at the current state of D^{q_C} for the automaton states before the move
     /// (`previous`) or now; guards are computed once per tuple and cached.
-    fn dense_rho(&mut self, previous: bool) -> f64 {
+    fn dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
         let states = if previous { &self.previous } else { &self.states };
         let key = states.iter().zip(&self.radix).fold(0u64, |k, (&q, &r)| k * r + u64::from(q));
         if !self.dense.contains_key(&key) {
@@ -395,7 +426,9 @@ impl<E: Env> Mdp<E> {
             self.dense.insert(key, g);
         }
         let g = &self.dense[&key];
-        guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max)
+        let (rho, lit) =
+            guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max);
+        (rho, lit.map(|(bit, positive)| (g.preds[bit], positive)))
     }
 
     /// D^{q_C}: the letters of the predicates beneath C on which the sub-hierarchy below C
@@ -469,16 +502,26 @@ impl<E: Env> Mdp<E> {
     }
 }
 
-/// The robustness of a guard: the max over its cubes of the min over their literals
-/// (`true` is ρ_max, `false` is −ρ_max).
-pub fn guard_rho(guard: &Guard, atom_rho: impl Fn(usize) -> f64, rho_max: f64) -> f64 {
-    guard
-        .cubes()
-        .iter()
-        .map(|c| {
-            c.literals().fold(rho_max, |m, (bit, pos)| {
-                m.min(if pos { atom_rho(bit) } else { -atom_rho(bit) })
-            })
-        })
-        .fold(-rho_max, f64::max)
+/// The robustness of a guard, the max over its cubes of the min over their literals (`true` is
+/// ρ_max, `false` is −ρ_max), and the literal (bit, positive) that attains it, the first of
+/// equals; `None` when no literal does.
+pub fn guard_rho(
+    guard: &Guard,
+    atom_rho: impl Fn(usize) -> f64,
+    rho_max: f64,
+) -> (f64, Option<(usize, bool)>) {
+    let mut best: Option<(f64, Option<(usize, bool)>)> = None;
+    for cube in guard.cubes() {
+        let mut min = (rho_max, None);
+        for (bit, positive) in cube.literals() {
+            let r = if positive { atom_rho(bit) } else { -atom_rho(bit) };
+            if r < min.0 {
+                min = (r, Some((bit, positive)));
+            }
+        }
+        if best.is_none_or(|b| min.0 > b.0) {
+            best = Some(min);
+        }
+    }
+    best.unwrap_or((-rho_max, None))
 }

@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use super::grid::{Grid, ACTIONS};
-use super::mdp::Mdp;
+use super::mdp::{Mdp, Transition};
 use crate::error::{Error, ErrorKind, Result};
 
 /// Q-learning settings (the paper's values are the defaults).
@@ -148,11 +148,32 @@ pub fn mean_std(values: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
-/// Trains a Q-table with ε-greedy exploration; `progress` is called after every metrics row.
+/// One training step, as [`train`] shows it to its observer.
+#[derive(Clone, Copy, Debug)]
+pub struct StepView<'a> {
+    /// The episode, from 0.
+    pub episode: u64,
+    /// The step within the episode, from 1.
+    pub step: u64,
+    /// The action taken.
+    pub action: usize,
+    /// The cell reached.
+    pub cell: (i64, i64),
+    /// The automaton states before the step (children first, the root last).
+    pub before: &'a [u32],
+    /// The automaton states after it.
+    pub after: &'a [u32],
+    /// The reward and how the step ended.
+    pub transition: &'a Transition,
+}
+
+/// Trains a Q-table with ε-greedy exploration; `on_step` sees every step, `progress` every
+/// metrics row.
 pub fn train(
     mdp: &mut Mdp<Grid>,
     config: &QConfig,
     seed: u64,
+    mut on_step: impl FnMut(&StepView),
     mut progress: impl FnMut(&MetricsRow),
 ) -> Result<(QTable, Vec<MetricsRow>)> {
     config.check()?;
@@ -161,19 +182,29 @@ pub fn train(
     let mut rows = Vec::new();
     let (mut lengths, mut returns, mut successes) = (Vec::new(), Vec::new(), 0usize);
     mdp.reset(&mut rng);
-    let (mut length, mut ret) = (0u64, 0.0);
+    let (mut length, mut ret, mut episode) = (0u64, 0.0, 0u64);
     let mut state = q.index(mdp.env().cell(), mdp.automaton_states());
     for update in 1..=config.updates {
         let action = if rng.gen::<f64>() < config.epsilon(update - 1) {
             rng.gen_range(0..ACTIONS)
         } else {
             // ties broken at random while learning
-            let v = q.values[state];
+            let v = &q.values[state];
             let best = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let ties: Vec<usize> = (0..ACTIONS).filter(|&a| v[a] == best).collect();
-            ties[rng.gen_range(0..ties.len())]
+            let ties = v.iter().filter(|&&x| x == best).count();
+            let k = rng.gen_range(0..ties);
+            (0..ACTIONS).filter(|&a| v[a] == best).nth(k).expect("k < ties")
         };
         let t = mdp.step(&action, &mut rng);
+        on_step(&StepView {
+            episode,
+            step: length + 1,
+            action,
+            cell: mdp.env().cell(),
+            before: mdp.previous_automaton_states(),
+            after: mdp.automaton_states(),
+            transition: &t,
+        });
         let next = q.index(mdp.env().cell(), mdp.automaton_states());
         let target = if t.end.terminated {
             t.reward
@@ -199,6 +230,7 @@ pub fn train(
             mdp.reset(&mut rng);
             state = q.index(mdp.env().cell(), mdp.automaton_states());
             (length, ret) = (0, 0.0);
+            episode += 1;
         }
         if update % config.log_every == 0 {
             let (lm, ls) = mean_std(&lengths);
@@ -226,7 +258,7 @@ pub fn train(
 }
 
 /// The outcome of one greedy episode.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Episode {
     /// The start cell.
     pub start: (i64, i64),
@@ -236,6 +268,9 @@ pub struct Episode {
     pub length: usize,
     /// The shortest satisfying episode from the same start, if there is one.
     pub optimal: Option<usize>,
+    /// The cells visited and the automaton states there, the start included.
+    #[serde(skip)]
+    pub path: Vec<((i64, i64), Vec<u32>)>,
 }
 
 /// Runs the greedy policy from `start`.
@@ -245,17 +280,22 @@ pub fn greedy_episode(
     start: (i64, i64),
     rng: &mut StdRng,
 ) -> Episode {
-    mdp.reset_with(|g| g.set_cell(start.0, start.1));
-    let mut length = 0;
-    let success = loop {
-        let a = q.greedy(q.index(mdp.env().cell(), mdp.automaton_states()));
-        let t = mdp.step(&a, rng);
-        length += 1;
-        if t.end.terminated || t.end.truncated {
-            break t.success;
+    let end = mdp.reset_with(|g| g.set_cell(start.0, start.1));
+    let mut path = vec![(start, mdp.automaton_states().to_vec())];
+    let success = if end.terminated {
+        mdp.root_accepts()
+    } else {
+        loop {
+            let a = q.greedy(q.index(mdp.env().cell(), mdp.automaton_states()));
+            let t = mdp.step(&a, rng);
+            path.push((mdp.env().cell(), mdp.automaton_states().to_vec()));
+            if t.end.terminated || t.end.truncated {
+                break t.success;
+            }
         }
     };
-    Episode { start, success, length, optimal: shortest(mdp, start, rng) }
+    let length = path.len() - 1;
+    Episode { start, success, length, optimal: shortest(mdp, start, rng), path }
 }
 
 /// The fewest steps from `start` to the root's acceptance, by breadth-first search over cells ×

@@ -13,6 +13,7 @@ use super::mdp::{Mdp, Reward, Settings};
 use super::qlearn::{self, mean_std, QConfig};
 use crate::artifact::Artifact;
 use crate::error::{Error, ErrorKind, Result};
+use crate::plot;
 
 /// The reward, as a config names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,6 +70,26 @@ pub struct GridConfig {
     pub mdp: MdpConfig,
     /// Q-learning.
     pub q: QConfig,
+    /// Plots.
+    pub plot: PlotConfig,
+}
+
+/// What the run's plots show.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlotConfig {
+    /// How many evaluation episodes `trajectories.png` draws.
+    pub trajectories: usize,
+    /// The automaton-state tuples (children first, the root last, as `tlc dot` lists the
+    /// tasks) whose sub-policies `arrow_maps.png` draws; empty: the tuples the evaluation
+    /// episodes pass through, at most 6.
+    pub arrow_states: Vec<Vec<u32>>,
+}
+
+impl Default for PlotConfig {
+    fn default() -> Self {
+        PlotConfig { trajectories: 4, arrow_states: Vec::new() }
+    }
 }
 
 impl Default for GridConfig {
@@ -79,6 +100,7 @@ impl Default for GridConfig {
             eval_episodes: 50,
             mdp: MdpConfig::default(),
             q: QConfig::default(),
+            plot: PlotConfig::default(),
         }
     }
 }
@@ -154,35 +176,80 @@ pub struct Summary {
     pub evaluation: Vec<qlearn::Episode>,
 }
 
-/// Trains on `artifact`'s task `root` and writes the run directory `out`; `progress` sees each
-/// metrics row.
+/// The cells of a `size`×`size` grid where each of the artifact's predicates holds, the spec's
+/// vars `x` and `y` bound to the cell (other vars read NaN, so predicates over them fail).
+pub fn grid_regions(artifact: &Artifact, size: i64) -> Vec<plot::Region> {
+    let var = |name: &str| artifact.vars.iter().position(|v| v == name);
+    let (vx, vy) = (var("x"), var("y"));
+    artifact
+        .preds
+        .iter()
+        .map(|p| {
+            let cells = (0..size * size)
+                .map(|c| {
+                    let (x, y) = ((c % size) as f64, (c / size) as f64);
+                    let value = |v: crate::logic::VarId| match Some(v.index()) {
+                        i if i == vx => x,
+                        i if i == vy => y,
+                        _ => f64::NAN,
+                    };
+                    p.eval(&value).0
+                })
+                .collect();
+            plot::Region { name: pred_name(artifact, p), cells }
+        })
+        .collect()
+}
+
+fn pred_name(artifact: &Artifact, p: &crate::logic::Predicate) -> String {
+    p.name.clone().unwrap_or_else(|| p.text(&|v| artifact.vars[v.index()].clone()))
+}
+
+/// Trains on `artifact`'s task `root` and writes the run directory `out`, and, with `trace`,
+/// every training step's reward as JSON lines to that file; `progress` sees each metrics row.
 pub fn train_grid(
     artifact: &Artifact,
     root: usize,
     config: &GridConfig,
     out: &Path,
+    trace: Option<&Path>,
     mut progress: impl FnMut(&qlearn::MetricsRow),
 ) -> Result<Summary> {
     config.check()?;
-    let preds = artifact.preds.clone();
-    let var = |name: &str| artifact.vars.iter().position(|v| v == name);
-    let (vx, vy) = (var("x"), var("y"));
+    let regions = grid_regions(artifact, config.size);
     let grid = Grid::new(config.size, |x, y| {
-        preds.iter().all(|p| {
-            !p.eval(&|v| {
-                if Some(v.index()) == vx {
-                    x
-                } else if Some(v.index()) == vy {
-                    y
-                } else {
-                    f64::NAN
-                }
-            })
-            .0
-        })
+        let c = (y as i64 * config.size + x as i64) as usize;
+        regions.iter().all(|r| !r.cells[c])
     });
     let mut mdp = Mdp::new(grid, artifact, root, config.settings())?;
-    let (q, rows) = qlearn::train(&mut mdp, &config.q, config.seed, &mut progress)?;
+    let names: Vec<String> =
+        mdp.task_ids().iter().map(|&t| artifact.tasks[t].name.clone()).collect();
+    let sizes = mdp.automaton_sizes();
+    for tuple in &config.plot.arrow_states {
+        if tuple.len() != sizes.len() || tuple.iter().zip(&sizes).any(|(&q, &n)| q as usize >= n) {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                format!("plot.arrow_states: {tuple:?} is not a tuple of automaton states"),
+            )
+            .with_help(format!("the automata are {} with {sizes:?} states", names.join(", "))));
+        }
+    }
+    let mut tracer = trace.map(Tracer::create).transpose()?;
+    let pred_names: Vec<String> = artifact.preds.iter().map(|p| pred_name(artifact, p)).collect();
+    let (q, rows) = qlearn::train(
+        &mut mdp,
+        &config.q,
+        config.seed,
+        |step| {
+            if let Some(t) = tracer.as_mut() {
+                t.record(step, &pred_names);
+            }
+        },
+        &mut progress,
+    )?;
+    if let Some(t) = tracer {
+        t.finish()?;
+    }
     let mut rng = StdRng::seed_from_u64(config.seed ^ 0x5eed_e7a1);
     let starts = mdp.env().starts().to_vec();
     let episodes: Vec<qlearn::Episode> = (0..config.eval_episodes)
@@ -210,7 +277,125 @@ pub fn train_grid(
         evaluation: episodes,
     };
     write_run(out, config, &rows, &summary, &q)?;
+    let label = format!(
+        "{} ({}), seed {}",
+        summary.task,
+        if summary.hierarchical { "hierarchical" } else { "flat" },
+        config.seed
+    );
+    plot::learning_curves(&out.join("learning_curve.png"), &label, &[curve(&label, &rows)])?;
+    let paths: Vec<Vec<(i64, i64)>> = summary
+        .evaluation
+        .iter()
+        .take(config.plot.trajectories)
+        .map(|e| e.path.iter().map(|p| p.0).collect())
+        .collect();
+    let size = config.size as usize;
+    plot::grid_trajectories(&out.join("trajectories.png"), &label, size, &regions, &paths)?;
+    let mut tuples = config.plot.arrow_states.clone();
+    if tuples.is_empty() {
+        for e in &summary.evaluation {
+            for (_, states) in &e.path {
+                let accepting = mdp.is_accepting_tuple(states);
+                if !accepting && !tuples.contains(states) && tuples.len() < MAX_ARROW_PANELS {
+                    tuples.push(states.clone());
+                }
+            }
+        }
+    }
+    let panels: Vec<plot::ArrowPanel> = tuples
+        .iter()
+        .map(|tuple| plot::ArrowPanel {
+            title: names
+                .iter()
+                .zip(tuple)
+                .map(|(n, q)| format!("{n}={q}"))
+                .collect::<Vec<_>>()
+                .join(" "),
+            actions: (0..config.size * config.size)
+                .map(|c| q.greedy(q.index((c % config.size, c / config.size), tuple)))
+                .collect(),
+        })
+        .collect();
+    plot::arrow_maps(&out.join("arrow_maps.png"), size, &regions, &panels)?;
     Ok(summary)
+}
+
+/// The most arrow-map panels drawn when the config names none.
+const MAX_ARROW_PANELS: usize = 6;
+
+/// A learning curve from metrics rows.
+pub fn curve(label: &str, rows: &[qlearn::MetricsRow]) -> plot::Curve {
+    plot::Curve {
+        label: label.to_string(),
+        points: rows
+            .iter()
+            .map(|r| (r.updates as f64, r.episode_length_mean, r.episode_length_std))
+            .collect(),
+    }
+}
+
+/// Writes the reward trace (`--trace-rewards`): one JSON object a step, to a temporary file
+/// renamed into place when training ends.
+struct Tracer {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+    error: Option<std::io::Error>,
+}
+
+impl Tracer {
+    fn create(path: &Path) -> Result<Tracer> {
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("trace");
+        let tmp = path.with_file_name(format!(".{name}.tmp"));
+        let file = std::fs::File::create(&tmp).map_err(|e| {
+            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", path.display()))
+        })?;
+        let out = std::io::BufWriter::new(file);
+        Ok(Tracer { path: path.to_path_buf(), tmp, out, error: None })
+    }
+
+    fn record(&mut self, step: &qlearn::StepView, pred_names: &[String]) {
+        use std::io::Write;
+        if self.error.is_some() {
+            return;
+        }
+        let t = step.transition;
+        let literal = t.witness.map(|(p, positive)| {
+            format!("{}{}", if positive { "" } else { "!" }, pred_names[p.index()])
+        });
+        let line = serde_json::json!({
+            "episode": step.episode,
+            "step": step.step,
+            "action": step.action,
+            "cell": [step.cell.0, step.cell.1],
+            "states_before": step.before,
+            "states": step.after,
+            "root_edge": [t.root_edge.0, t.root_edge.1],
+            "sparse": t.sparse,
+            "dense": t.dense,
+            "reward": t.reward,
+            "literal": literal,
+            "terminated": t.end.terminated,
+            "truncated": t.end.truncated,
+        });
+        if let Err(e) = writeln!(self.out, "{line}") {
+            self.error = Some(e);
+        }
+    }
+
+    fn finish(mut self) -> Result<()> {
+        use std::io::Write;
+        let io = |e: std::io::Error| {
+            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", self.path.display()))
+        };
+        if let Some(e) = self.error.take() {
+            let _ = std::fs::remove_file(&self.tmp);
+            return Err(io(e));
+        }
+        self.out.flush().map_err(io)?;
+        std::fs::rename(&self.tmp, &self.path).map_err(io)
+    }
 }
 
 fn write_run(
@@ -253,4 +438,45 @@ fn write_run(
         std::fs::rename(&tmp, &path).map_err(io)?;
     }
     Ok(())
+}
+
+/// The learning curve of a run directory (its `metrics.csv`), labelled with the directory's
+/// name and, from `summary.json` when there is one, the task and whether it is hierarchical.
+pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
+    let path = dir.join("metrics.csv");
+    let bad = |line: usize, why: String| {
+        Error::new(ErrorKind::Usage, format!("{}:{line}: {why}", path.display()))
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Error::new(ErrorKind::Io, format!("cannot read `{}`: {e}", path.display()))
+            .with_help("a run directory holds the metrics.csv that `tlc train` wrote")
+    })?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let column = |name: &str| {
+        header.iter().position(|h| *h == name).ok_or_else(|| bad(1, format!("no column `{name}`")))
+    };
+    let (u, m, s) =
+        (column("updates")?, column("episode_length_mean")?, column("episode_length_std")?);
+    let mut points = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        let num = |c: usize| {
+            cells.get(c).and_then(|v| v.trim().parse::<f64>().ok()).ok_or_else(|| {
+                bad(i + 2, format!("`{}` is not a number", cells.get(c).unwrap_or(&"")))
+            })
+        };
+        points.push((num(u)?, num(m)?, num(s)?));
+    }
+    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let label = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| {
+            let task = v.get("task")?.as_str()?.to_string();
+            let kind = if v.get("hierarchical")?.as_bool()? { "hierarchical" } else { "flat" };
+            Some(format!("{name}: {task} ({kind})"))
+        })
+        .unwrap_or(name);
+    Ok(plot::Curve { label, points })
 }

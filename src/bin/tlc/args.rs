@@ -40,10 +40,18 @@ pub enum Command {
     Rm(ExportArgs),
     /// Train an agent on an FSA-augmented MDP built from an artifact.
     ///
-    /// Writes DIR/config.toml (the config used), metrics.csv, summary.json and the learned
-    /// policy. The grid with tabular Q-learning is available; the particle world and PPO are not
-    /// yet.
+    /// Writes DIR/config.toml (the config used), metrics.csv, summary.json, the learned
+    /// policy, and PNG plots: learning_curve.png, trajectories.png and arrow_maps.png (the
+    /// greedy sub-policies for automaton states). The grid with tabular Q-learning is
+    /// available; the particle world and PPO are not yet.
     Train(TrainArgs),
+    /// Overlay the learning curves of several runs (episode length mean ± std against policy
+    /// updates) on one PNG.
+    Plot(PlotArgs),
+    /// Compile the embedded grid spec (hierarchical and flat), train both with the paper's
+    /// settings and with those that reach the optimum, print a table, and write the runs and
+    /// plots to a folder.
+    Demo(DemoArgs),
     /// Import automata from HOA (every automaton of the stream) or a Lomap-style file.
     ///
     /// Each automaton becomes a task of the artifact, its APs free propositions read from
@@ -131,8 +139,47 @@ pub struct TrainArgs {
     #[arg(long, value_name = "DIR")]
     pub out: String,
 
+    /// Write every training step's reward to FILE as JSON lines: the automaton states before
+    /// and after, the root's edge, the sparse and dense terms, and the literal whose
+    /// robustness the dense term is.
+    #[arg(long, value_name = "FILE")]
+    pub trace_rewards: Option<String>,
+
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// Arguments of `tlc plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Run directories (each with metrics.csv and summary.json).
+    #[arg(value_name = "DIR", required = true)]
+    pub runs: Vec<String>,
+
+    /// The PNG to write.
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "FILE",
+        default_value = "learning_curves.png"
+    )]
+    pub output: String,
+
+    /// The figure's title.
+    #[arg(long, value_name = "TEXT", default_value = "Learning curves")]
+    pub title: String,
+}
+
+/// Arguments of `tlc demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Where the runs and plots go.
+    #[arg(long, value_name = "DIR", default_value = "tlc-demo")]
+    pub out: String,
+
+    /// Seeds per variant (0, 1, …).
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub seeds: u64,
 }
 
 /// How HOA acceptance is read over finite words.

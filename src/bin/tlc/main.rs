@@ -42,6 +42,8 @@ fn run(cli: Cli) -> tlc::Result<Outcome> {
         Command::Equiv(args) => cmd::equiv::run(args, &mut out),
         Command::Import(args) => cmd::import::run(args),
         Command::Train(args) => cmd::train::run(args),
+        Command::Plot(args) => cmd::plot::run(args),
+        Command::Demo(args) => cmd::demo::run(args, &mut out),
     }
 }
 

@@ -33,13 +33,17 @@ pub fn run(args: &TrainArgs) -> Result<Outcome> {
     }
     let art = artifact(&args.fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
     let task = art.select_task(args.task.as_deref())?;
+    let bar = progress_bar(config.q.updates);
+    let trace = args.trace_rewards.as_deref().map(std::path::Path::new);
     let summary =
-        train_grid(&art, task.index(), &config, std::path::Path::new(&args.out), |row| {
-            eprintln!(
-                "updates {:>8}  episodes {:>4}  success {:>5.2}  length {:>6.1}",
-                row.updates, row.episodes, row.success_fraction, row.episode_length_mean
-            );
+        train_grid(&art, task.index(), &config, std::path::Path::new(&args.out), trace, |row| {
+            bar.set_position(row.updates);
+            bar.set_message(format!(
+                "success {:.2}, length {:.1}",
+                row.success_fraction, row.episode_length_mean
+            ));
         })?;
+    bar.finish_and_clear();
     crate::print_line(
         &mut std::io::stdout().lock(),
         &format!(
@@ -54,4 +58,17 @@ pub fn run(args: &TrainArgs) -> Result<Outcome> {
         ),
     )?;
     Ok(Outcome::Yes)
+}
+
+/// A progress bar on standard error (hidden when it is not a terminal).
+pub fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} updates  {msg}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    bar
 }

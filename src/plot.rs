@@ -1,0 +1,309 @@
+//! PNG plots of training runs (SPEC 9): learning curves (episode length mean ± std against
+//! policy updates, several runs on one figure), trajectories over the regions, and sub-policy
+//! arrow maps.
+//!
+//! Text needs a TrueType font, found at run time (nothing is embedded or downloaded): the file
+//! `TLC_FONT` names, else DejaVu Sans or Liberation Sans where Debian, Fedora and macOS put
+//! them. Without one the plots are drawn without text (`TLC_FONT=none` asks for that).
+//! Files are written to a temporary name and renamed, so a plot is whole or absent.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, ErrorKind, Result};
+
+/// One curve of a learning-curve figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// The legend entry.
+    pub label: String,
+    /// (policy updates, episode length mean, its standard deviation), in update order.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// A region drawn under trajectories and arrows: a name and the cells where it holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    /// The predicate's name.
+    pub name: String,
+    /// `cells[y * size + x]`: whether the predicate holds at (x, y).
+    pub cells: Vec<bool>,
+}
+
+/// One panel of an arrow map: the greedy action of every cell with the automaton states fixed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrowPanel {
+    /// The panel's title (the automaton states).
+    pub title: String,
+    /// `actions[y * size + x]`: the grid action (0 stay, 1 left, 2 right, 3 up, 4 down).
+    pub actions: Vec<usize>,
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+const FONT: &str = "sans-serif";
+
+/// Whether a font was found (and registered with plotters).
+pub fn has_font() -> bool {
+    static FOUND: OnceLock<bool> = OnceLock::new();
+    *FOUND.get_or_init(|| {
+        let named = std::env::var_os("TLC_FONT");
+        if named.as_deref() == Some("none".as_ref()) {
+            return false;
+        }
+        let candidates: Vec<std::path::PathBuf> = named
+            .map(Into::into)
+            .into_iter()
+            .chain(
+                [
+                    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+                    "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
+                    "/usr/share/fonts/truetype/liberation2/LiberationSans-Regular.ttf",
+                    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+                    "/System/Library/Fonts/Supplemental/Arial.ttf",
+                    "/Library/Fonts/Arial.ttf",
+                ]
+                .map(Into::into),
+            )
+            .collect();
+        for path in candidates {
+            if let Ok(bytes) = std::fs::read(&path) {
+                // plotters keeps fonts for the whole process
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok() {
+                    return true;
+                }
+            }
+        }
+        false
+    })
+}
+
+/// Draws into `path` through a temporary file and renames it into place.
+fn render(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let fail =
+        |e: String| Error::new(ErrorKind::Io, format!("cannot draw `{}`: {e}", path.display()));
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("plot.png");
+    let tmp = path.with_file_name(format!(".{name}.tmp.png"));
+    {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+        draw(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.to_string()))?;
+    }
+    std::fs::rename(&tmp, path).map_err(|e| fail(e.to_string()))
+}
+
+fn text<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Episode length mean ± std against policy updates, one curve per run (the paper's
+/// Figures 6 and 7).
+pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<()> {
+    let points = curves.iter().flat_map(|c| &c.points).filter(|p| p.1.is_finite());
+    let (x_max, y_max) =
+        points.fold((1.0f64, 1.0f64), |(x, y), p| (x.max(p.0), y.max(p.1 + p.2.max(0.0))));
+    render(path, (900, 560), |root| {
+        let font = has_font();
+        let mut builder = ChartBuilder::on(root);
+        builder.margin(15);
+        if font {
+            builder.caption(title, (FONT, 22)).x_label_area_size(45).y_label_area_size(60);
+        }
+        let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_max * 1.05).map_err(text)?;
+        let mut mesh = chart.configure_mesh();
+        if font {
+            mesh.x_desc("policy updates").y_desc("episode length").label_style((FONT, 15));
+        } else {
+            mesh.x_labels(0).y_labels(0);
+        }
+        mesh.draw().map_err(text)?;
+        for (i, curve) in curves.iter().enumerate() {
+            let color = PALETTE[i % PALETTE.len()];
+            let pts: Vec<(f64, f64, f64)> =
+                curve.points.iter().copied().filter(|p| p.1.is_finite()).collect();
+            let band: Vec<(f64, f64)> = pts
+                .iter()
+                .map(|p| (p.0, p.1 + p.2))
+                .chain(pts.iter().rev().map(|p| (p.0, (p.1 - p.2).max(0.0))))
+                .collect();
+            chart.draw_series([Polygon::new(band, color.mix(0.18))]).map_err(text)?;
+            let series = chart
+                .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), color.stroke_width(2)))
+                .map_err(text)?;
+            if font {
+                series.label(curve.label.as_str()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        }
+        if font && !curves.is_empty() {
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 15))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(text)?;
+        }
+        Ok(())
+    })
+}
+
+/// Draws the regions of a `size`×`size` grid into a panel and returns its chart.
+fn grid_panel<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    title: &str,
+    size: usize,
+    regions: &[Region],
+) -> std::result::Result<
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    String,
+> {
+    let font = has_font();
+    let lim = size as f64 - 0.5;
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(8);
+    if font {
+        builder.caption(title, (FONT, 16)).x_label_area_size(25).y_label_area_size(25);
+    }
+    let mut chart = builder.build_cartesian_2d(-0.5..lim, -0.5..lim).map_err(text)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels(size).y_labels(size).disable_mesh();
+    if font {
+        mesh.label_style((FONT, 12)).x_label_formatter(&|v| format!("{v:.0}"));
+        mesh.y_label_formatter(&|v| format!("{v:.0}"));
+    } else {
+        mesh.x_labels(0).y_labels(0);
+    }
+    mesh.draw().map_err(text)?;
+    for (i, region) in regions.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let cells = (0..size * size).filter(|&c| region.cells.get(c) == Some(&true));
+        let rects: Vec<(f64, f64)> =
+            cells.map(|c| ((c % size) as f64, (c / size) as f64)).collect();
+        chart
+            .draw_series(rects.iter().map(|&(x, y)| {
+                Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], color.mix(0.3).filled())
+            }))
+            .map_err(text)?;
+        if font && !rects.is_empty() {
+            let n = rects.len() as f64;
+            let cx = rects.iter().map(|r| r.0).sum::<f64>() / n;
+            let cy = rects.iter().map(|r| r.1).sum::<f64>() / n;
+            let style = TextStyle::from((FONT, 18).into_font()).color(&color);
+            chart
+                .draw_series([Text::new(region.name.clone(), (cx - 0.15, cy + 0.2), style)])
+                .map_err(text)?;
+        }
+    }
+    Ok(chart)
+}
+
+/// Trajectories (sequences of cells) over the regions of a grid (the paper's Figure 4): a
+/// circle marks each start, a cross each end.
+pub fn grid_trajectories(
+    path: &Path,
+    title: &str,
+    size: usize,
+    regions: &[Region],
+    trajectories: &[Vec<(i64, i64)>],
+) -> Result<()> {
+    render(path, (640, 640), |root| {
+        let mut chart = grid_panel(root, title, size, regions)?;
+        let n = trajectories.len().max(1) as f64;
+        for (i, cells) in trajectories.iter().enumerate() {
+            let color = PALETTE[(i + 3) % PALETTE.len()];
+            // a small offset per trajectory keeps overlapping paths apart
+            let off = (i as f64 / n - 0.5) * 0.3;
+            let pts: Vec<(f64, f64)> =
+                cells.iter().map(|&(x, y)| (x as f64 + off, y as f64 + off)).collect();
+            chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(text)?;
+            if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
+                chart.draw_series([Circle::new(first, 5, color.filled())]).map_err(text)?;
+                chart.draw_series([Cross::new(last, 6, color.stroke_width(2))]).map_err(text)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Sub-policy arrow maps (the paper's Figure 3): one panel per automaton-state tuple, an
+/// arrow per cell for the greedy action, a dot for staying.
+pub fn arrow_maps(
+    path: &Path,
+    size: usize,
+    regions: &[Region],
+    panels: &[ArrowPanel],
+) -> Result<()> {
+    let cols = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(cols).max(1);
+    render(path, (420 * cols as u32, 420 * rows as u32), |root| {
+        let areas = root.split_evenly((rows, cols));
+        for (panel, area) in panels.iter().zip(&areas) {
+            let mut chart = grid_panel(area, &panel.title, size, regions)?;
+            for (c, &a) in panel.actions.iter().enumerate() {
+                let (x, y) = ((c % size) as f64, (c / size) as f64);
+                let (dx, dy) = match a {
+                    1 => (-1.0, 0.0),
+                    2 => (1.0, 0.0),
+                    3 => (0.0, 1.0),
+                    4 => (0.0, -1.0),
+                    _ => (0.0, 0.0),
+                };
+                if (dx, dy) == (0.0, 0.0) {
+                    chart.draw_series([Circle::new((x, y), 3, BLACK.filled())]).map_err(text)?;
+                    continue;
+                }
+                let (tx, ty) = (x + 0.35 * dx, y + 0.35 * dy);
+                let (bx, by) = (x - 0.3 * dx, y - 0.3 * dy);
+                // the head: two strokes back from the tip, at ±45°
+                let (hx, hy) = (-0.15 * dx, -0.15 * dy);
+                let head = [(tx + hx - hy, ty + hy + hx), (tx, ty), (tx + hx + hy, ty + hy - hx)];
+                chart
+                    .draw_series([
+                        PathElement::new(vec![(bx, by), (tx, ty)], BLACK.stroke_width(2)),
+                        PathElement::new(head.to_vec(), BLACK.stroke_width(2)),
+                    ])
+                    .map_err(text)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Several runs' curves taken together (seeds of one setting): at each point the mean of their
+/// means, and the standard deviation over all their episodes, each run counted as having as
+/// many episodes as the others. Curves are cut to the shortest.
+pub fn pool(label: &str, curves: &[Curve]) -> Curve {
+    let len = curves.iter().map(|c| c.points.len()).min().unwrap_or(0);
+    let points = (0..len)
+        .map(|i| {
+            let n = curves.len() as f64;
+            let mean = curves.iter().map(|c| c.points[i].1).sum::<f64>() / n;
+            let second = curves.iter().map(|c| c.points[i].2.powi(2) + c.points[i].1.powi(2));
+            let var = second.sum::<f64>() / n - mean * mean;
+            (curves[0].points[i].0, mean, var.max(0.0).sqrt())
+        })
+        .collect();
+    Curve { label: label.to_string(), points }
+}
