@@ -45,7 +45,14 @@ impl Cube {
 
     /// The literals, by atom index: (atom, positive).
     pub fn literals(self) -> impl Iterator<Item = (usize, bool)> {
-        (0..32).filter(move |i| self.care >> i & 1 == 1).map(move |i| (i, self.value >> i & 1 == 1))
+        let mut care = self.care;
+        std::iter::from_fn(move || {
+            (care != 0).then(|| {
+                let i = care.trailing_zeros();
+                care &= care - 1;
+                (i as usize, self.value >> i & 1 == 1)
+            })
+        })
     }
 
     /// `A & !B`, or `true`.

@@ -28,4 +28,17 @@ pub trait Env {
     /// Applies an action; the environment itself never ends an episode (the augmented MDP
     /// decides termination from the automata, and truncation from the horizon).
     fn step(&mut self, action: &Self::Action, rng: &mut StdRng);
+
+    /// For an environment with finitely many states whose observation is a function of the
+    /// state: how many there are. The augmented MDP then evaluates each predicate once per
+    /// state and remembers it.
+    fn state_count(&self) -> Option<usize> {
+        None
+    }
+
+    /// The current state's index, in `0..state_count()` (read only when `state_count` is
+    /// `Some`).
+    fn state_index(&self) -> usize {
+        0
+    }
 }

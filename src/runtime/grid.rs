@@ -90,4 +90,13 @@ impl Env for Grid {
         let (x, y) = self.next_cell(self.cell(), *action);
         self.set_cell(x, y);
     }
+
+    fn state_count(&self) -> Option<usize> {
+        Some((self.size * self.size) as usize)
+    }
+
+    fn state_index(&self) -> usize {
+        let (x, y) = self.cell();
+        (y * self.size + x) as usize
+    }
 }

@@ -36,6 +36,12 @@ use crate::logic::{Atom, PredId, Predicate};
 /// from truth tables over them).
 pub const MAX_DENSE_PREDICATES: usize = 16;
 
+/// The most automaton-state tuples for which dense guards are kept in a table (else a map).
+const MAX_DENSE_TABLE: u64 = 1 << 16;
+
+/// The most predicate values remembered for an environment with finitely many states.
+const MAX_CACHED_VALUES: usize = 1 << 22;
+
 /// Which reward the MDP pays.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reward {
@@ -126,8 +132,12 @@ pub struct Mdp<E: Env> {
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
     progress: Vec<Guard>,
-    /// D^{q_C} by the tuple's mixed-radix index.
+    /// D^{q_C} by the tuple's mixed-radix index: a table when there are few tuples, else a
+    /// map.
+    dense_table: Vec<Option<DenseGuard>>,
     dense: FxHashMap<u64, DenseGuard>,
+    /// Predicate values (holds, ρ) by state, for environments with finitely many states.
+    cache: Vec<Option<Box<[(bool, f64)]>>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
     potential: f64,
@@ -165,12 +175,12 @@ impl<E: Env> Mdp<E> {
             Error::new(ErrorKind::TooLarge, what)
                 .with_help("train on its flat composition (`tlc compile --flat`)")
         };
-        if radix.iter().try_fold(1u64, |p, &r| p.checked_mul(r)).is_none() {
+        let Some(tuples) = radix.iter().try_fold(1u64, |p, &r| p.checked_mul(r)) else {
             return Err(too_large(format!(
                 "the automata of task `{}` have more state combinations than 2^64",
                 artifact.tasks[root].name
             )));
-        }
+        };
         let leaf_preds = order[..order.len() - 1]
             .iter()
             .flat_map(|&t| tasks[t].atoms.iter())
@@ -200,7 +210,13 @@ impl<E: Env> Mdp<E> {
             states: vec![0; n],
             previous: vec![0; n],
             hierarchical,
+            dense_table: if tuples <= MAX_DENSE_TABLE {
+                vec![None; tuples as usize]
+            } else {
+                Vec::new()
+            },
             dense: FxHashMap::default(),
+            cache: Vec::new(),
             radix,
             potential: 0.0,
             settings,
@@ -284,12 +300,31 @@ impl<E: Env> Mdp<E> {
     }
 
     fn evaluate_predicates(&mut self) {
+        let n = self.preds.len();
+        let cached = self.env.state_count().is_some_and(|c| c * n <= MAX_CACHED_VALUES);
+        let state = if cached { self.env.state_index() } else { 0 };
+        if cached {
+            if let Some(Some(values)) = self.cache.get(state) {
+                for (i, &(holds, rho)) in values.iter().enumerate() {
+                    self.holds[i] = holds;
+                    self.rho[i] = rho;
+                }
+                return;
+            }
+        }
         let obs = self.env.observation();
         let rho_max = self.settings.rho_max;
         for (i, p) in self.preds.iter().enumerate() {
             let (holds, rho) = p.eval(&|v| obs[self.var_obs[v.index()]]);
             self.holds[i] = holds;
             self.rho[i] = rho.clamp(-rho_max, rho_max);
+        }
+        if cached {
+            if self.cache.len() <= state {
+                self.cache.resize(self.env.state_count().unwrap_or(0).max(state + 1), None);
+            }
+            self.cache[state] =
+                Some(self.holds.iter().copied().zip(self.rho.iter().copied()).collect());
         }
     }
 
@@ -421,11 +456,19 @@ impl<E: Env> Mdp<E> {
     fn dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
         let states = if previous { &self.previous } else { &self.states };
         let key = states.iter().zip(&self.radix).fold(0u64, |k, (&q, &r)| k * r + u64::from(q));
-        if !self.dense.contains_key(&key) {
-            let g = self.dense_guard(states);
-            self.dense.insert(key, g);
-        }
-        let g = &self.dense[&key];
+        let g = if self.dense_table.is_empty() {
+            if !self.dense.contains_key(&key) {
+                let g = self.dense_guard(states);
+                self.dense.insert(key, g);
+            }
+            &self.dense[&key]
+        } else {
+            let i = key as usize;
+            if self.dense_table[i].is_none() {
+                self.dense_table[i] = Some(self.dense_guard(states));
+            }
+            self.dense_table[i].as_ref().expect("just filled")
+        };
         let (rho, lit) =
             guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max);
         (rho, lit.map(|(bit, positive)| (g.preds[bit], positive)))
