@@ -42,6 +42,9 @@ const MAX_DENSE_TABLE: u64 = 1 << 16;
 /// The most predicate values remembered for an environment with finitely many states.
 const MAX_CACHED_VALUES: usize = 1 << 22;
 
+/// A predicate's verdict and robustness in a state.
+type PredicateValue = (bool, f64);
+
 /// Which reward the MDP pays.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reward {
@@ -137,7 +140,7 @@ pub struct Mdp<E: Env> {
     dense_table: Vec<Option<DenseGuard>>,
     dense: FxHashMap<u64, DenseGuard>,
     /// Predicate values (holds, ρ) by state, for environments with finitely many states.
-    cache: Vec<Option<Box<[(bool, f64)]>>>,
+    cache: Vec<Option<Box<[PredicateValue]>>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
     potential: f64,
