@@ -307,3 +307,76 @@ pub fn pool(label: &str, curves: &[Curve]) -> Curve {
         .collect();
     Curve { label: label.to_string(), points }
 }
+
+/// A disc drawn under a continuous trajectory: a region or a sub-region.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Disc {
+    /// Its name (drawn at the centre; empty for none).
+    pub name: String,
+    /// The centre.
+    pub centre: [f64; 2],
+    /// The radius.
+    pub radius: f64,
+    /// The palette colour.
+    pub color: usize,
+}
+
+/// One episode of a continuous world: its discs and the agent's positions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanePanel {
+    /// The panel's title.
+    pub title: String,
+    /// The regions, drawn in order (large ones first).
+    pub discs: Vec<Disc>,
+    /// The agent's positions, the start first.
+    pub path: Vec<[f64; 2]>,
+}
+
+/// Trajectories in the plane over the square `[-extent, extent]²` (the paper's Figure 5): one
+/// panel per episode, as the regions are redrawn every episode; a circle marks the start, a
+/// cross the end.
+pub fn plane_trajectories(path: &Path, extent: f64, panels: &[PlanePanel]) -> Result<()> {
+    let cols = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(cols).max(1);
+    render(path, (420 * cols as u32, 420 * rows as u32), |root| {
+        let font = has_font();
+        for (panel, area) in panels.iter().zip(&root.split_evenly((rows, cols))) {
+            let mut builder = ChartBuilder::on(area);
+            builder.margin(8);
+            if font {
+                builder.caption(&panel.title, (FONT, 16)).x_label_area_size(25);
+                builder.y_label_area_size(35);
+            }
+            let mut chart =
+                builder.build_cartesian_2d(-extent..extent, -extent..extent).map_err(text)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.disable_mesh();
+            if font {
+                mesh.label_style((FONT, 12)).x_labels(5).y_labels(5);
+            } else {
+                mesh.x_labels(0).y_labels(0);
+            }
+            mesh.draw().map_err(text)?;
+            // pixels per unit, for radii in data units
+            let (x0, x1) = (chart.backend_coord(&(0.0, 0.0)).0, chart.backend_coord(&(1.0, 0.0)).0);
+            let scale = f64::from(x1 - x0);
+            for d in &panel.discs {
+                let color = PALETTE[d.color % PALETTE.len()];
+                let r = (d.radius * scale).round().max(1.0) as i32;
+                let c = (d.centre[0], d.centre[1]);
+                chart.draw_series([Circle::new(c, r, color.mix(0.25).filled())]).map_err(text)?;
+                if font && !d.name.is_empty() {
+                    let style = TextStyle::from((FONT, 12).into_font()).color(&BLACK);
+                    chart.draw_series([Text::new(d.name.clone(), c, style)]).map_err(text)?;
+                }
+            }
+            let pts: Vec<(f64, f64)> = panel.path.iter().map(|p| (p[0], p[1])).collect();
+            chart.draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(2))).map_err(text)?;
+            if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
+                chart.draw_series([Circle::new(first, 5, BLACK.filled())]).map_err(text)?;
+                chart.draw_series([Cross::new(last, 6, RED.stroke_width(3))]).map_err(text)?;
+            }
+        }
+        Ok(())
+    })
+}
