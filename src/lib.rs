@@ -45,6 +45,7 @@ pub mod eval;
 pub mod hoa;
 pub mod logic;
 pub mod lomap;
+pub mod nn;
 pub mod reward_machine;
 pub mod runtime;
 

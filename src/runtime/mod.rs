@@ -3,5 +3,6 @@
 pub mod env;
 pub mod grid;
 pub mod mdp;
+pub mod ppo;
 pub mod qlearn;
 pub mod train;
