@@ -3,6 +3,7 @@
 pub mod env;
 pub mod grid;
 pub mod mdp;
+pub mod particle;
 pub mod ppo;
 pub mod qlearn;
 pub mod train;
