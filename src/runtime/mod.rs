@@ -5,5 +5,6 @@ pub mod grid;
 pub mod mdp;
 pub mod particle;
 pub mod ppo;
+pub mod ppo_train;
 pub mod qlearn;
 pub mod train;

@@ -1,0 +1,201 @@
+//! PPO on the particle world: the config, the run directory, reproducibility across threads,
+//! checkpoint and resume, divergence, and (ignored by default) learning an easy task.
+
+use std::path::{Path, PathBuf};
+
+use tlc::artifact::Artifact;
+use tlc::automaton::DEFAULT_MAX_STATES;
+use tlc::runtime::ppo_train::{
+    evaluate, resume_particle, train_particle, AutomatonEncoding, PpoConfig, PpoTrainer,
+};
+use tlc::span::Source;
+
+fn artifact_of(name: &str, text: &str) -> Artifact {
+    let spec = tlc::load_spec(&Source::new(name, text), &[]).unwrap();
+    Artifact::compile(&spec, &[], spec.root().unwrap(), false, DEFAULT_MAX_STATES).unwrap()
+}
+
+fn particle() -> Artifact {
+    let path = "fixtures/specs/particle.tl";
+    artifact_of(path, &std::fs::read_to_string(path).unwrap())
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tlc-ppo-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A machinery-sized run: tiny networks, short episodes.
+fn small() -> PpoConfig {
+    PpoConfig {
+        seed: 7,
+        iterations: 4,
+        episodes_per_iteration: 3,
+        horizon: 25,
+        minibatch: 16,
+        epochs: 2,
+        policy_hidden: vec![16, 8],
+        value_hidden: vec![16],
+        checkpoint_every: 1,
+        eval_episodes: 4,
+        ..PpoConfig::default()
+    }
+}
+
+fn read(d: &Path, f: &str) -> Vec<u8> {
+    std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{}: {e}", d.join(f).display()))
+}
+
+#[test]
+fn defaults_are_table_1_and_sb3() {
+    let c = PpoConfig::default();
+    assert_eq!((c.learning_rate, c.gamma, c.gae_lambda), (1e-4, 0.98, 0.98));
+    assert_eq!((c.horizon, c.episodes_per_iteration, c.minibatch, c.epochs), (150, 10, 64, 10));
+    assert_eq!((c.clip, c.vf_coef, c.ent_coef, c.iterations, c.mdp.w), (0.2, 0.1, 0.14, 700, 0.2));
+    assert_eq!((c.max_grad_norm, c.adam_eps, c.log_std_init), (0.5, 1e-5, 0.0));
+    assert!(c.normalize_advantage && c.bootstrap_truncated);
+    assert_eq!(c.policy_hidden, [300, 200, 100]);
+    assert_eq!(c.automaton_encoding, AutomatonEncoding::Integer);
+    // the TOML of the defaults reads back to them
+    assert_eq!(PpoConfig::from_toml("run.toml", &c.to_toml()).unwrap(), c);
+}
+
+#[test]
+fn bad_configs_name_the_field() {
+    for (text, field) in [
+        ("clip = 1.5\n", "clip"),
+        ("gamma = 2.0\n", "gamma"),
+        ("minibatch = 0\n", "minibatch"),
+        ("learning_rate = -1.0\n", "learning_rate"),
+        ("policy_hidden = []\n", "policy_hidden"),
+        ("log_std_min = 1.0\nlog_std_max = 0.0\n", "log_std_min"),
+        ("[mdp]\nw = -1.0\n", "mdp.w"),
+        ("clips = 0.1\n", "clips"),
+        ("epochs = \"ten\"\n", "epochs"),
+        ("automaton_encoding = \"binary\"\n", "automaton_encoding"),
+    ] {
+        let e = PpoConfig::from_toml("run.toml", text).unwrap_err();
+        assert!(e.message().contains(field), "{text:?}: {}", e.message());
+    }
+    let ok = PpoConfig::from_toml("run.toml", "ent_coef = 0.0\n[mdp]\nreward = \"potential\"\n");
+    assert_eq!(ok.unwrap().ent_coef, 0.0);
+}
+
+#[test]
+fn train_checkpoint_resume_and_evaluate() {
+    let art = particle();
+    let root = art.root.index();
+    let (a, b) = (dir("whole"), dir("resumed"));
+    let mut rows = 0;
+    let whole = train_particle(&small(), &art, root, &a, false, &mut |_| rows += 1).unwrap();
+    assert_eq!(rows, 4);
+    for f in ["config.toml", "metrics.csv", "checkpoint.json", "summary.json", "fsa.json"] {
+        assert!(a.join(f).exists(), "{f}");
+    }
+    let metrics = String::from_utf8(read(&a, "metrics.csv")).unwrap();
+    assert_eq!(metrics.lines().count(), 1 + 4);
+    assert!(metrics.starts_with("updates,env_steps,episodes,episode_length_mean,"));
+    assert_eq!((whole.episodes, whole.iterations, whole.task.as_str()), (4, 4, "main"));
+    assert!(whole.hierarchical);
+
+    // stop after 2 iterations, then resume to 4: the same bytes as the uninterrupted run
+    let first = PpoConfig { iterations: 2, ..small() };
+    train_particle(&first, &art, root, &b, false, &mut |_| {}).unwrap();
+    let resumed = resume_particle(&b, Some(4), &mut |_| {}).unwrap();
+    assert_eq!(resumed, whole);
+    for f in ["metrics.csv", "checkpoint.json", "summary.json", "config.toml"] {
+        assert_eq!(read(&a, f), read(&b, f), "{f}");
+    }
+    // evaluation of the saved run reproduces the summary
+    assert_eq!(evaluate(&a, 4).unwrap(), whole);
+    // a resume with another config is refused
+    let other = PpoConfig { clip: 0.3, ..small() };
+    let e = train_particle(&other, &art, root, &b, true, &mut |_| {}).unwrap_err();
+    assert!(e.message().contains("another config"), "{}", e.message());
+    for d in [a, b] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn runs_do_not_depend_on_the_thread_count_and_the_seed_matters() {
+    let art = particle();
+    let root = art.root.index();
+    let run = |threads: usize, seed: u64| {
+        let mut t =
+            PpoTrainer::new(&PpoConfig { threads, seed, iterations: 2, ..small() }, &art, root)
+                .unwrap();
+        t.iteration().unwrap();
+        t.iteration().unwrap();
+        (t.metrics_csv(), t.checkpoint_json())
+    };
+    let one = run(1, 7);
+    assert_eq!(one, run(2, 7));
+    assert_eq!(one, run(3, 7));
+    assert_ne!(one.0, run(2, 8).0);
+}
+
+#[test]
+fn one_hot_and_flat_runs_work() {
+    let path = "fixtures/specs/particle_flat.tl";
+    let flat = artifact_of(path, &std::fs::read_to_string(path).unwrap());
+    let cfg = PpoConfig { iterations: 1, automaton_encoding: AutomatonEncoding::OneHot, ..small() };
+    let mut t = PpoTrainer::new(&cfg, &flat, flat.root.index()).unwrap();
+    assert_eq!(t.observation_size(), 18 + 48, "one block of the 48 flat states (no trap)");
+    t.iteration().unwrap();
+    let hier = particle();
+    let t = PpoTrainer::new(&PpoConfig { iterations: 1, ..small() }, &hier, hier.root.index());
+    assert_eq!(t.unwrap().observation_size(), 22, "four automata as integers");
+}
+
+#[test]
+fn divergence_stops_with_an_error_and_keeps_the_last_good_checkpoint() {
+    let art = particle();
+    // a huge step on a large entropy bonus drives the log-std past f32's exp range
+    let cfg = PpoConfig {
+        iterations: 20,
+        learning_rate: 1.0,
+        ent_coef: 100.0,
+        minibatch: 4,
+        epochs: 5,
+        ..small()
+    };
+    let d = dir("nan");
+    let e = train_particle(&cfg, &art, art.root.index(), &d, false, &mut |_| {}).unwrap_err();
+    assert!(e.message().contains("not finite"), "{}", e.message());
+    let saved = String::from_utf8(read(&d, "checkpoint.json")).unwrap();
+    assert!(!saved.is_empty());
+    assert!(!d.join(".checkpoint.json.tmp").exists());
+    // the kept checkpoint is a good one: it loads and evaluates
+    let s = evaluate(&d, 2).unwrap();
+    assert!(s.iterations >= 1 && s.iterations < 20, "{s:?}");
+    std::fs::remove_dir_all(d).unwrap();
+}
+
+/// `F r11` alone on the particle world: from chance to a high success rate in a small budget.
+#[test]
+#[ignore = "learning test: cargo test --release -- --ignored"]
+fn learns_an_easy_task() {
+    let text = std::fs::read_to_string("fixtures/specs/particle.tl").unwrap();
+    let text = text.replace("task main = F R1 & F R2 & F R3;", "task main = F r11;");
+    let art = artifact_of("easy.tl", &text);
+    let cfg = PpoConfig {
+        iterations: 60,
+        policy_hidden: vec![64, 64],
+        value_hidden: vec![64, 64],
+        ent_coef: 0.0,
+        learning_rate: 3e-4,
+        eval_episodes: 50,
+        ..PpoConfig::default()
+    };
+    let mut t = PpoTrainer::new(&cfg, &art, art.root.index()).unwrap();
+    let before = t.evaluate(50).success_rate;
+    for _ in 0..cfg.iterations {
+        t.iteration().unwrap();
+    }
+    let after = t.evaluate(50);
+    eprintln!("success before {before}, after {after:?}");
+    assert!(before <= 0.2, "the untrained policy is at chance: {before}");
+    assert!(after.success_rate >= 0.9, "{after:?}");
+}
