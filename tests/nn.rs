@@ -255,7 +255,7 @@ fn ppo_loss_without_normalisation_and_clip_zero_gradient_region() {
 #[test]
 fn adam_follows_pytorch_formula_and_the_clip_bounds_the_joint_norm() {
     let mut rng = StdRng::seed_from_u64(7);
-    let mut mlp = Mlp::<f64>::new(&[2, 3, 1], 1.0, 1.0, &mut rng).unwrap();
+    let mut mlp = Mlp::<f32>::new(&[2, 3, 1], 1.0, 1.0, &mut rng).unwrap();
     let start = mlp.to_vec_f64();
     let mut grad = mlp.zeros_like();
     for t in grad.tensors_mut() {
@@ -267,12 +267,12 @@ fn adam_follows_pytorch_formula_and_the_clip_bounds_the_joint_norm() {
     adam.step(&mut mlp, &grad);
     for (k, (&p0, &gk)) in start.iter().zip(&g).enumerate() {
         // two steps with the same gradient: m and v are bias-corrected back to g and g²
-        let gk32 = gk as f32 as f64;
-        let step = 1e-2 * gk32 / (gk32.abs() + 1e-5);
+        let step = 1e-2 * gk / (gk.abs() + 1e-5);
         let want = p0 - 2.0 * step;
         assert!((mlp.to_vec_f64()[k] - want).abs() < 1e-6, "parameter {k}");
     }
-    let mut other = mlp.zeros_like();
+    let mut grad = Mlp::<f64>::new(&[2, 3, 1], 1.0, 1.0, &mut rng).unwrap();
+    let mut other = grad.zeros_like();
     for t in other.tensors_mut() {
         t.iter_mut().for_each(|x| *x = 3.0);
     }

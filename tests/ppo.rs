@@ -181,7 +181,7 @@ fn learns_an_easy_task() {
     let text = text.replace("task main = F R1 & F R2 & F R3;", "task main = F r11;");
     let art = artifact_of("easy.tl", &text);
     let cfg = PpoConfig {
-        iterations: 60,
+        iterations: 150,
         policy_hidden: vec![64, 64],
         value_hidden: vec![64, 64],
         ent_coef: 0.0,

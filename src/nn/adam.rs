@@ -32,25 +32,55 @@ impl Adam {
         Adam { lr, beta1: 0.9, beta2: 0.999, eps, t: 0, m: zeros.clone(), v: zeros }
     }
 
-    /// One step on `model` along `grads` (same shapes). Moments are kept in `f32` whatever
-    /// the model's scalar, so that checkpoints hold them exactly.
-    pub fn step<T: Scalar>(&mut self, model: &mut dyn Params<T>, grads: &dyn Params<T>) {
+    /// One step on `model` along `grads` (same shapes).
+    pub fn step(&mut self, model: &mut dyn Params<f32>, grads: &dyn Params<f32>) {
         self.t += 1;
         let t = self.t as i32;
-        let step = self.lr / (1.0 - self.beta1.powi(t));
-        let bias2 = (1.0 - self.beta2.powi(t)).sqrt();
-        let (b1, b2) = (self.beta1 as f32, self.beta2 as f32);
-        let (step, bias2, eps) = (step as f32, bias2 as f32, self.eps as f32);
+        let k = Constants {
+            b1: self.beta1 as f32,
+            b2: self.beta2 as f32,
+            step: (self.lr / (1.0 - self.beta1.powi(t))) as f32,
+            bias2: (1.0 - self.beta2.powi(t)).sqrt() as f32,
+            eps: self.eps as f32,
+        };
         for (((p, g), m), v) in
             model.tensors_mut().into_iter().zip(grads.tensors()).zip(&mut self.m).zip(&mut self.v)
         {
-            for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-                let g = g.to_f64() as f32;
-                *m = b1 * *m + (1.0 - b1) * g;
-                *v = b2 * *v + (1.0 - b2) * g * g;
-                let delta = step * *m / (v.sqrt() / bias2 + eps);
-                *p -= T::of(f64::from(delta));
-            }
+            update(p, g, m, v, &k);
         }
     }
+}
+
+struct Constants {
+    b1: f32,
+    b2: f32,
+    step: f32,
+    bias2: f32,
+    eps: f32,
+}
+
+#[inline(always)]
+fn kernel(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: &Constants) {
+    for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+        *m = k.b1 * *m + (1.0 - k.b1) * g;
+        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+        *p -= k.step * *m / (v.sqrt() / k.bias2 + k.eps);
+    }
+}
+
+/// The same loop compiled for AVX2 (Rust never contracts a·b + c into an FMA, so both
+/// versions give the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn kernel_avx2(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: &Constants) {
+    kernel(p, g, m, v, k)
+}
+
+fn update(p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32], k: &Constants) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        return unsafe { kernel_avx2(p, g, m, v, k) };
+    }
+    kernel(p, g, m, v, k)
 }

@@ -163,13 +163,32 @@ impl<T: Scalar> Mlp<T> {
             let input = if i == 0 { x } else { &before[i - 1] };
             let out = &mut after[0];
             fit(out, layer.w.nrows(), batch);
-            gemm(T::one(), &layer.w, Op::N, input, Op::N, T::zero(), out);
             let relu = i + 1 < n;
             let rows = layer.b.len();
+            if batch == 1 {
+                // one sample (rollouts): a matrix-vector product over the non-zero inputs
+                T::dense_one(
+                    layer.w.as_slice(),
+                    input.as_slice(),
+                    layer.b.as_slice(),
+                    out.as_mut_slice(),
+                    relu,
+                );
+                continue;
+            }
+            gemm(T::one(), &layer.w, Op::N, input, Op::N, T::zero(), out);
+            // slices, not nalgebra's strided iterators, so that these loops vectorise
+            let bias = layer.b.as_slice();
             for col in out.as_mut_slice().chunks_exact_mut(rows) {
-                for (o, &b) in col.iter_mut().zip(layer.b.iter()) {
-                    let z = *o + b;
-                    *o = if relu && z <= T::zero() { T::zero() } else { z };
+                if relu {
+                    for (o, &b) in col.iter_mut().zip(bias) {
+                        let z = *o + b;
+                        *o = if z > T::zero() { z } else { T::zero() };
+                    }
+                } else {
+                    for (o, &b) in col.iter_mut().zip(bias) {
+                        *o += b;
+                    }
                 }
             }
         }
@@ -199,9 +218,10 @@ impl<T: Scalar> Mlp<T> {
             let delta = &upper[0];
             let g = &mut grad.layers[i];
             gemm(T::one(), delta, Op::N, input, Op::T, T::zero(), &mut g.w);
-            g.b.fill(T::zero());
+            let gb = g.b.as_mut_slice();
+            gb.fill(T::zero());
             for col in delta.as_slice().chunks_exact(delta.nrows()) {
-                for (gb, &d) in g.b.iter_mut().zip(col) {
+                for (gb, &d) in gb.iter_mut().zip(col) {
                     *gb += d;
                 }
             }
@@ -209,10 +229,9 @@ impl<T: Scalar> Mlp<T> {
                 let below = &mut lower[i - 1];
                 fit(below, layer.w.ncols(), batch);
                 gemm(T::one(), &layer.w, Op::T, delta, Op::N, T::zero(), below);
+                // an unconditional store of a select vectorises; a conditional store does not
                 for (d, &h) in below.as_mut_slice().iter_mut().zip(ws.outs[i - 1].as_slice()) {
-                    if h <= T::zero() {
-                        *d = T::zero();
-                    }
+                    *d = if h > T::zero() { *d } else { T::zero() };
                 }
             } else if want_input_grad {
                 fit(&mut ws.input_grad, layer.w.ncols(), batch);

@@ -30,6 +30,12 @@ pub trait Scalar:
     /// This value as an `f64` (exact).
     fn to_f64(self) -> f64;
 
+    /// One sample through a dense layer: y = b + W·x (W column-major, `y.len()` rows), then
+    /// max(·, 0) when `relu`. Inputs that are 0 are skipped (after a ReLU, about half).
+    fn dense_one(w: &[Self], x: &[Self], b: &[Self], y: &mut [Self], relu: bool) {
+        dense_one_kernel(w, x, b, y, relu)
+    }
+
     /// `c ← α·a·b + β·c` on raw strided storage (`matrixmultiply`'s convention).
     ///
     /// # Safety
@@ -54,9 +60,42 @@ pub trait Scalar:
     );
 }
 
+#[inline(always)]
+fn dense_one_kernel<T: Scalar>(w: &[T], x: &[T], b: &[T], y: &mut [T], relu: bool) {
+    y.copy_from_slice(b);
+    for (col, &xk) in w.chunks_exact(y.len()).zip(x) {
+        if xk != T::zero() {
+            for (o, &w) in y.iter_mut().zip(col) {
+                *o += w * xk;
+            }
+        }
+    }
+    if relu {
+        for o in y.iter_mut() {
+            *o = if *o > T::zero() { *o } else { T::zero() };
+        }
+    }
+}
+
+/// [`Scalar::dense_one`] compiled for AVX2 (no FMA contraction: the same bits as the
+/// portable loop).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dense_one_avx2(w: &[f32], x: &[f32], b: &[f32], y: &mut [f32], relu: bool) {
+    dense_one_kernel(w, x, b, y, relu)
+}
+
 impl Scalar for f32 {
     fn of(x: f64) -> f32 {
         x as f32
+    }
+    fn dense_one(w: &[f32], x: &[f32], b: &[f32], y: &mut [f32], relu: bool) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2.
+            return unsafe { dense_one_avx2(w, x, b, y, relu) };
+        }
+        dense_one_kernel(w, x, b, y, relu)
     }
     fn to_f64(self) -> f64 {
         f64::from(self)
@@ -214,7 +253,23 @@ pub trait Params<T: Scalar> {
 
     /// The sum of the squares (in f64).
     fn square_norm(&self) -> f64 {
-        self.tensors().iter().flat_map(|t| t.iter()).map(|x| x.to_f64() * x.to_f64()).sum()
+        // eight independent partial sums: the loop vectorises and does not wait on one add
+        let mut acc = [0f64; 8];
+        for t in self.tensors() {
+            let chunks = t.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for (a, &x) in acc.iter_mut().zip(c) {
+                    let x = x.to_f64();
+                    *a += x * x;
+                }
+            }
+            for (a, &x) in acc.iter_mut().zip(rest) {
+                let x = x.to_f64();
+                *a += x * x;
+            }
+        }
+        acc.iter().sum()
     }
 
     /// Multiplies every scalar by `k`.

@@ -671,6 +671,21 @@ impl PpoTrainer {
         out
     }
 
+    /// Collects one iteration's episodes without learning from them (benchmarks: an
+    /// iteration's cost less this is the update's); returns the number of steps.
+    pub fn rollout_only(&mut self) -> usize {
+        let i = self.iteration as u64;
+        let seeds: Vec<u64> = (0..self.config.episodes_per_iteration as u64)
+            .map(|e| derive(self.config.seed, i, e))
+            .collect();
+        self.episodes(&seeds, false).iter().map(|e| e.length).sum()
+    }
+
+    /// Multiply-adds of one rollout step (the policy's and the value's forward passes).
+    pub fn rollout_macs_per_step(&self) -> usize {
+        self.nets.policy.mean.macs_per_sample() + self.nets.value.macs_per_sample()
+    }
+
     /// One iteration: collect the episodes, update both networks. Returns the metrics row;
     /// a loss, parameter or sample that is not finite is an error, and leaves the learner as
     /// it was after the previous iteration.
