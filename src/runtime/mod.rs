@@ -3,5 +3,8 @@
 pub mod env;
 pub mod grid;
 pub mod mdp;
+pub mod particle;
+pub mod ppo;
+pub mod ppo_train;
 pub mod qlearn;
 pub mod train;
