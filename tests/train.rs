@@ -77,15 +77,50 @@ fn configs_are_checked_before_training() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(message), "{body}: {err}");
     }
-    let o = tlc(&[
-        "train",
-        "--env",
-        "particle",
-        "--fsa",
-        "fixtures/specs/particle.tl",
-        "--out",
-        dir("p").to_str().unwrap(),
-    ]);
+    let p = dir("p");
+    let mut args = vec!["train", "--env", "particle", "--fsa", "fixtures/specs/particle.tl"];
+    args.extend(["--algo", "q", "--out", p.to_str().unwrap()]);
+    let o = tlc(&args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("learned with PPO"));
+    let o = tlc(&["train", "--env", "particle", "--resume", "--out", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no checkpoint to resume from"));
+    assert!(!p.exists(), "a refused run leaves nothing behind");
+}
+
+/// The PPO machinery through the command line (learning is `tests/ppo.rs`'s): train, evaluate,
+/// and a run stopped halfway and resumed that ends with the uninterrupted run's metrics.
+#[test]
+fn particle_runs_train_evaluate_and_resume() {
+    let body = "iterations = 4\nepisodes_per_iteration = 2\npolicy_hidden = [8]\nvalue_hidden = [8]\ncheckpoint_every = 2\neval_episodes = 3\nhorizon = 30\n";
+    let whole = config(body);
+    let half = config(&body.replace("iterations = 4", "iterations = 2"));
+    let (a, b) = (dir("ppo-a"), dir("ppo-b"));
+    let train = |cfg: &std::path::Path, out: &std::path::Path, resume: bool| {
+        let mut args = vec!["train", "--env", "particle", "--fsa", "fixtures/specs/particle.tl"];
+        args.extend(["--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        if resume {
+            args.push("--resume");
+        }
+        let o = tlc(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let line = train(&whole, &a, false);
+    assert!(line.starts_with("main: success "), "{line}");
+    train(&half, &b, false);
+    train(&whole, &b, true);
+    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(read(&a, "metrics.csv"), read(&b, "metrics.csv"));
+    assert_eq!(read(&a, "summary.json"), read(&b, "summary.json"));
+    assert!(read(&a, "learning_curve.png").starts_with(b"\x89PNG"));
+    let o = tlc(&["eval", a.to_str().unwrap(), "--episodes", "3", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let saved: serde_json::Value = serde_json::from_slice(&read(&a, "summary.json")).unwrap();
+    assert_eq!(s, saved, "the first evaluation episodes are summary.json's");
+    let o = tlc(&["eval", dir("nowhere").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
 }
 

@@ -4,6 +4,7 @@ pub mod env;
 pub mod grid;
 pub mod mdp;
 pub mod particle;
+pub mod particle_plots;
 pub mod ppo;
 pub mod ppo_train;
 pub mod qlearn;

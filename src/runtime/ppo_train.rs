@@ -1205,7 +1205,7 @@ pub fn train_particle(
 }
 
 /// Loads a run directory: its config, artifact and task index.
-fn load_run(dir: &Path) -> Result<(PpoConfig, Artifact, usize)> {
+pub fn load_run(dir: &Path) -> Result<(PpoConfig, Artifact, usize)> {
     let config = PpoConfig::from_toml("config.toml", &read(dir, "config.toml")?)?;
     let fsa = read(dir, "fsa.json")?;
     let artifact =

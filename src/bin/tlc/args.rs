@@ -41,10 +41,13 @@ pub enum Command {
     /// Train an agent on an FSA-augmented MDP built from an artifact.
     ///
     /// Writes DIR/config.toml (the config used), metrics.csv, summary.json, the learned
-    /// policy, and PNG plots: learning_curve.png, trajectories.png and arrow_maps.png (the
-    /// greedy sub-policies for automaton states). The grid with tabular Q-learning is
-    /// available; the particle world and PPO are not yet.
+    /// policy, and PNG plots: learning_curve.png, trajectories.png and, on the grid,
+    /// arrow_maps.png (the greedy sub-policies for automaton states). The grid is learned with
+    /// tabular Q-learning, the particle world with PPO (checkpoints, --resume).
     Train(TrainArgs),
+    /// Evaluate a saved PPO run with its deterministic policy (the mean action): success rate
+    /// and episode lengths.
+    Eval(EvalArgs),
     /// Overlay the learning curves of several runs (episode length mean ± std against policy
     /// updates) on one PNG.
     Plot(PlotArgs),
@@ -115,9 +118,10 @@ pub struct TrainArgs {
     #[arg(long, value_enum)]
     pub env: EnvArg,
 
-    /// The artifact (`fsa.json`) or a spec to compile on the fly.
-    #[arg(long, value_name = "FILE")]
-    pub fsa: String,
+    /// The artifact (`fsa.json`) or a spec to compile on the fly (not needed with --resume:
+    /// the run directory keeps its artifact).
+    #[arg(long, value_name = "FILE", required_unless_present = "resume")]
+    pub fsa: Option<String>,
 
     /// The task to train on (default: the artifact's root).
     #[arg(long, value_name = "NAME")]
@@ -139,6 +143,12 @@ pub struct TrainArgs {
     #[arg(long, value_name = "DIR")]
     pub out: String,
 
+    /// Continue the PPO run in --out from its last checkpoint (with its saved config, or with
+    /// --config if that differs only in `iterations` and `threads`); the finished run is byte
+    /// for byte the uninterrupted one.
+    #[arg(long)]
+    pub resume: bool,
+
     /// Write every training step's reward to FILE as JSON lines: the automaton states before
     /// and after, the root's edge, the sparse and dense terms, and the literal whose
     /// robustness the dense term is.
@@ -147,6 +157,22 @@ pub struct TrainArgs {
 
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// Arguments of `tlc eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// A PPO run directory (written by `tlc train --env particle`).
+    #[arg(value_name = "DIR")]
+    pub run: String,
+
+    /// Evaluation episodes (the deterministic policy).
+    #[arg(long, value_name = "N", default_value_t = 50)]
+    pub episodes: usize,
+
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of `tlc plot`.

@@ -43,6 +43,7 @@ fn run(cli: Cli) -> tlc::Result<Outcome> {
         Command::Import(args) => cmd::import::run(args),
         Command::Train(args) => cmd::train::run(args),
         Command::Plot(args) => cmd::plot::run(args),
+        Command::Eval(args) => cmd::train::eval(args, &mut out),
         Command::Demo(args) => cmd::demo::run(args, &mut out),
     }
 }

@@ -1,25 +1,34 @@
-//! `tlc train`: learning on an FSA-augmented MDP.
+//! `tlc train` and `tlc eval`: learning on an FSA-augmented MDP, and evaluating a saved run.
 
+use std::io::Write;
+use std::path::Path;
+
+use tlc::runtime::ppo_train::{self, PpoConfig, PpoSummary};
 use tlc::runtime::train::{train_grid, GridConfig};
 use tlc::{Error, ErrorKind, Result};
 
-use crate::args::{AlgoArg, EnvArg, SpecArgs, TrainArgs};
+use crate::args::{AlgoArg, EnvArg, EvalArgs, SpecArgs, TrainArgs};
 use crate::input::{artifact, read_source};
-use crate::Outcome;
+use crate::{print_line, Outcome};
 
 pub fn run(args: &TrainArgs) -> Result<Outcome> {
-    match (args.env, args.algo.unwrap_or(AlgoArg::Q)) {
-        (EnvArg::Grid, AlgoArg::Q) => {}
-        (EnvArg::Grid, AlgoArg::Ppo) => {
-            return Err(Error::new(
-                ErrorKind::Usage,
-                "the grid is learned with tabular Q-learning (--algo q)",
-            ))
+    let usage = |m: &str| Err(Error::new(ErrorKind::Usage, m.to_string()));
+    match (args.env, args.algo) {
+        (EnvArg::Grid, None | Some(AlgoArg::Q)) => grid(args),
+        (EnvArg::Grid, Some(AlgoArg::Ppo)) => {
+            usage("the grid is learned with tabular Q-learning (--algo q)")
         }
-        (EnvArg::Particle, _) => {
-            return Err(Error::new(ErrorKind::Usage, "the particle world is not available yet")
-                .with_help("train on the grid: --env grid"))
+        (EnvArg::Particle, None | Some(AlgoArg::Ppo)) => particle(args),
+        (EnvArg::Particle, Some(AlgoArg::Q)) => {
+            usage("the particle world is continuous: it is learned with PPO (--algo ppo)")
         }
+    }
+}
+
+fn grid(args: &TrainArgs) -> Result<Outcome> {
+    if args.resume {
+        return Err(Error::new(ErrorKind::Usage, "--resume applies to PPO runs")
+            .with_help("a grid run takes a fraction of a second: run it again"));
     }
     let mut config = match &args.config {
         Some(path) => {
@@ -31,20 +40,20 @@ pub fn run(args: &TrainArgs) -> Result<Outcome> {
     if let Some(seed) = args.seed {
         config.seed = seed;
     }
-    let art = artifact(&args.fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
+    let fsa = args.fsa.as_deref().expect("clap requires --fsa without --resume");
+    let art = artifact(fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
     let task = art.select_task(args.task.as_deref())?;
-    let bar = progress_bar(config.q.updates);
-    let trace = args.trace_rewards.as_deref().map(std::path::Path::new);
-    let summary =
-        train_grid(&art, task.index(), &config, std::path::Path::new(&args.out), trace, |row| {
-            bar.set_position(row.updates);
-            bar.set_message(format!(
-                "success {:.2}, length {:.1}",
-                row.success_fraction, row.episode_length_mean
-            ));
-        })?;
+    let bar = progress_bar(config.q.updates, "updates");
+    let trace = args.trace_rewards.as_deref().map(Path::new);
+    let summary = train_grid(&art, task.index(), &config, Path::new(&args.out), trace, |row| {
+        bar.set_position(row.updates);
+        bar.set_message(format!(
+            "success {:.2}, length {:.1}",
+            row.success_fraction, row.episode_length_mean
+        ));
+    })?;
     bar.finish_and_clear();
-    crate::print_line(
+    print_line(
         &mut std::io::stdout().lock(),
         &format!(
             "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, optimality gap {:.2} (run in {})",
@@ -60,13 +69,93 @@ pub fn run(args: &TrainArgs) -> Result<Outcome> {
     Ok(Outcome::Yes)
 }
 
+fn particle(args: &TrainArgs) -> Result<Outcome> {
+    if args.trace_rewards.is_some() {
+        return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to grid runs"));
+    }
+    let out = Path::new(&args.out);
+    let saved = out.join("checkpoint.json").exists();
+    let mut config = match &args.config {
+        Some(path) => {
+            let source = read_source(path)?;
+            Some(PpoConfig::from_toml(source.name(), source.text())?)
+        }
+        None => None,
+    };
+    if let (Some(seed), Some(c)) = (args.seed, config.as_mut()) {
+        c.seed = seed;
+    }
+    let iterations = config.as_ref().map_or(PpoConfig::default().iterations, |c| c.iterations);
+    let bar = progress_bar(iterations as u64, "iterations");
+    // the running success rate: over the last 10 iterations
+    let mut recent = std::collections::VecDeque::new();
+    let mut progress = |row: &ppo_train::IterationRow| {
+        recent.push_back(row.success_fraction);
+        if recent.len() > 10 {
+            recent.pop_front();
+        }
+        bar.set_position(row.updates);
+        bar.set_message(format!(
+            "success {:.2} (last 10), length {:.1}",
+            recent.iter().sum::<f64>() / recent.len() as f64,
+            row.episode_length_mean
+        ));
+    };
+    let summary = if args.resume && saved && config.is_none() {
+        if args.seed.is_some() || args.fsa.is_some() {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                "a resumed run keeps its seed and artifact: drop --seed and --fsa",
+            ));
+        }
+        ppo_train::resume_particle(out, None, &mut progress)?
+    } else {
+        let Some(fsa) = args.fsa.as_deref() else {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                format!("`{}` has no checkpoint to resume from", out.display()),
+            )
+            .with_help("start the run with --fsa"));
+        };
+        let mut config = config.unwrap_or_default();
+        if let Some(seed) = args.seed {
+            config.seed = seed;
+        }
+        let art = artifact(fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
+        let task = art.select_task(args.task.as_deref())?;
+        ppo_train::train_particle(&config, &art, task.index(), out, args.resume, &mut progress)?
+    };
+    bar.finish_and_clear();
+    tlc::runtime::particle_plots::write(out)?;
+    print_line(&mut std::io::stdout().lock(), &describe(&summary, &args.out))?;
+    Ok(Outcome::Yes)
+}
+
+fn describe(s: &PpoSummary, dir: &str) -> String {
+    format!(
+        "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, after {} iterations (run in {dir})",
+        s.task, s.success_rate, s.episodes, s.episode_length_mean, s.episode_length_std, s.iterations
+    )
+}
+
+pub fn eval(args: &EvalArgs, out: &mut impl Write) -> Result<Outcome> {
+    let summary = ppo_train::evaluate(Path::new(&args.run), args.episodes)?;
+    let line = if args.json {
+        serde_json::to_string(&summary).expect("summaries serialize")
+    } else {
+        describe(&summary, &args.run)
+    };
+    print_line(out, &line)?;
+    Ok(Outcome::Yes)
+}
+
 /// A progress bar on standard error (hidden when it is not a terminal).
-pub fn progress_bar(len: u64) -> indicatif::ProgressBar {
+pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
     bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} updates  {msg}",
-        )
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{elapsed_precise}} [{{bar:30}}] {{pos}}/{{len}} {unit}  {{msg}}"
+        ))
         .expect("a valid template")
         .progress_chars("=> "),
     );
