@@ -145,8 +145,21 @@ fn one_hot_and_flat_runs_work() {
     assert_eq!(t.observation_size(), 18 + 48, "one block of the 48 flat states (no trap)");
     t.iteration().unwrap();
     let hier = particle();
-    let t = PpoTrainer::new(&PpoConfig { iterations: 1, ..small() }, &hier, hier.root.index());
-    assert_eq!(t.unwrap().observation_size(), 22, "four automata as integers");
+    let cfg = PpoConfig { iterations: 1, relative_positions: true, ..small() };
+    let mut t = PpoTrainer::new(&cfg, &hier, hier.root.index()).unwrap();
+    assert_eq!(t.observation_size(), 22, "four automata as integers");
+    t.iteration().unwrap();
+    // an evaluation episode step by step: it starts at rest away from every sub-region, moves
+    // like the world, and the automaton states have one entry per task
+    let tr = t.trajectory(0);
+    assert_eq!(tr.positions.len(), tr.automaton_states.len());
+    assert!(tr.positions.len() == 26 || tr.success, "the horizon is 25 steps");
+    assert!(tr
+        .sub_regions
+        .iter()
+        .all(|s| { (s[0] - tr.positions[0][0]).hypot(s[1] - tr.positions[0][1]) >= 0.1 }));
+    assert!(tr.automaton_states.iter().all(|q| q.len() == 4));
+    assert_eq!(tr, t.trajectory(0), "the same episode twice");
 }
 
 #[test]
@@ -173,22 +186,23 @@ fn divergence_stops_with_an_error_and_keeps_the_last_good_checkpoint() {
     std::fs::remove_dir_all(d).unwrap();
 }
 
-/// `F r11` alone on the particle world: from chance to a high success rate in a small budget.
+/// `F r11` alone on the particle world: from chance to a high success rate in a small budget
+/// (measured: 0 before, 0.98 after; about 3 s in release). With the paper's flat reward
+/// instead of the potential-based one, the same run reaches 0.88: the deterministic policy comes
+/// to rest about 0.1 outside the sub-region (tools/ppo-repro/README.md).
 #[test]
 #[ignore = "learning test: cargo test --release -- --ignored"]
 fn learns_an_easy_task() {
     let text = std::fs::read_to_string("fixtures/specs/particle.tl").unwrap();
     let text = text.replace("task main = F R1 & F R2 & F R3;", "task main = F r11;");
     let art = artifact_of("easy.tl", &text);
-    let cfg = PpoConfig {
-        iterations: 150,
-        policy_hidden: vec![64, 64],
-        value_hidden: vec![64, 64],
-        ent_coef: 0.0,
-        learning_rate: 3e-4,
-        eval_episodes: 50,
-        ..PpoConfig::default()
-    };
+    let mut cfg = PpoConfig::from_toml(
+        "easy.toml",
+        "iterations = 300\nent_coef = 0.0\nlearning_rate = 3e-4\n\
+         policy_hidden = [64, 64]\nvalue_hidden = [64, 64]\n[mdp]\nreward = \"potential\"\n",
+    )
+    .unwrap();
+    cfg.eval_episodes = 50;
     let mut t = PpoTrainer::new(&cfg, &art, art.root.index()).unwrap();
     let before = t.evaluate(50).success_rate;
     for _ in 0..cfg.iterations {

@@ -38,7 +38,7 @@ use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use super::mdp::{Mdp, Reward, Settings};
-use super::particle::Particle;
+use super::particle::{Particle, SUB_NAMES};
 use super::ppo::{
     policy_loss, value_loss, Minibatch, PolicyLossSettings, PolicyScratch, PolicyStats,
     ValueScratch,
@@ -144,6 +144,10 @@ pub struct PpoConfig {
     pub log_std_max: Option<f64>,
     /// How the automaton states enter the observation (the paper: integers).
     pub automaton_encoding: AutomatonEncoding,
+    /// Hand the learner the sub-region centres relative to the agent (r_ij − p) instead of
+    /// absolute (a departure from the paper, off by default: the same information, but a
+    /// network no longer has to learn the differences; see tools/ppo-repro/README.md).
+    pub relative_positions: bool,
     /// Threads for rollouts and evaluation; 0 means `std::thread::available_parallelism`.
     /// Results do not depend on it. The update uses two threads (policy, value) when this
     /// allows more than one.
@@ -181,6 +185,7 @@ impl Default for PpoConfig {
             log_std_min: None,
             log_std_max: None,
             automaton_encoding: AutomatonEncoding::Integer,
+            relative_positions: false,
             threads: 0,
             checkpoint_every: 10,
             eval_episodes: 50,
@@ -434,6 +439,24 @@ struct EpisodeData {
     ret: f64,
     length: usize,
     finite: bool,
+    /// The positions and automaton states visited, start included (when the worker records).
+    positions: Vec<[f64; 2]>,
+    automata: Vec<Vec<u32>>,
+}
+
+/// An episode step by step, with its layout (plots of the paper's Figure 5, diagnostics).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// The agent's positions, the start first.
+    pub positions: Vec<[f64; 2]>,
+    /// The automaton states after each position (children first, the root last).
+    pub automaton_states: Vec<Vec<u32>>,
+    /// The region centres.
+    pub regions: [[f64; 2]; 3],
+    /// The sub-region centres (r11, r12, r13, r21, r22, r31, r32).
+    pub sub_regions: [[f64; 2]; 7],
+    /// Whether the task was satisfied.
+    pub success: bool,
 }
 
 /// A rollout worker: its own MDP and network buffers.
@@ -443,11 +466,27 @@ struct Worker {
     vws: Workspace<f32>,
     obs64: Vec<f64>,
     x: DMatrix<f32>,
+    record: bool,
 }
 
 impl Worker {
-    fn observe(&mut self, one_hot: bool) {
+    fn record(&self, data: &mut EpisodeData) {
+        if self.record {
+            data.positions.push(self.mdp.env().position());
+            data.automata.push(self.mdp.automaton_states().to_vec());
+        }
+    }
+
+    fn observe(&mut self, one_hot: bool, relative: bool) {
         self.mdp.observe(&mut self.obs64, one_hot);
+        if relative {
+            // px, py, vx, vy, then the sub-region centres' (x, y) pairs (SPEC 8.2)
+            let (px, py) = (self.obs64[0], self.obs64[1]);
+            for pair in self.obs64[4..4 + 2 * SUB_NAMES.len()].chunks_exact_mut(2) {
+                pair[0] -= px;
+                pair[1] -= py;
+            }
+        }
         fit(&mut self.x, self.obs64.len(), 1);
         for (x, &o) in self.x.as_mut_slice().iter_mut().zip(&self.obs64) {
             *x = o as f32;
@@ -471,6 +510,7 @@ impl Worker {
         let mut rng = StdRng::seed_from_u64(seed);
         let mut data = EpisodeData { finite: true, ..EpisodeData::default() };
         let start = self.mdp.reset(&mut rng);
+        self.record(&mut data);
         if start.terminated {
             data.success = self.mdp.root_accepts();
             return data;
@@ -478,7 +518,7 @@ impl Worker {
         let d = nets.policy.action_size();
         let mut action = vec![0f32; d];
         loop {
-            self.observe(one_hot);
+            self.observe(one_hot, config.relative_positions);
             let mean = nets.policy.mean.forward(&self.x, &mut self.pws);
             if deterministic {
                 action.copy_from_slice(mean.as_slice());
@@ -494,6 +534,7 @@ impl Worker {
             }
             let a = [f64::from(action[0]), f64::from(action[1])];
             let t = self.mdp.step(&a, &mut rng);
+            self.record(&mut data);
             data.rewards.push(t.reward);
             data.ret += t.reward;
             data.length += 1;
@@ -504,7 +545,7 @@ impl Worker {
                     && config.bootstrap_truncated
                     && !deterministic
                 {
-                    self.observe(one_hot);
+                    self.observe(one_hot, config.relative_positions);
                     data.last_value = self.value(nets);
                 }
                 break;
@@ -567,6 +608,7 @@ impl PpoTrainer {
                     vws: Workspace::new(),
                     obs64: Vec::new(),
                     x: DMatrix::zeros(0, 0),
+                    record: false,
                 })
             })
             .collect::<Result<Vec<_>>>()?;
@@ -871,6 +913,24 @@ impl PpoTrainer {
             episode_length_std: ls,
             iterations: self.iteration,
             env_steps: self.env_steps,
+        }
+    }
+
+    /// Evaluation episode `episode` (of the stream [`PpoTrainer::evaluate`] draws from) with
+    /// the deterministic policy, step by step.
+    pub fn trajectory(&mut self, episode: usize) -> Trajectory {
+        let seed = derive(self.config.seed, STREAM_EVAL, episode as u64);
+        let w = &mut self.workers[0];
+        w.record = true;
+        let data = w.episode(&self.nets, &self.config, seed, true);
+        w.record = false;
+        let env = w.mdp.env();
+        Trajectory {
+            positions: data.positions,
+            automaton_states: data.automata,
+            regions: *env.regions(),
+            sub_regions: *env.sub_regions(),
+            success: data.success,
         }
     }
 
@@ -1228,15 +1288,20 @@ pub fn resume_particle(
     train_particle(&config, &artifact, root, dir, true, progress)
 }
 
+/// Opens the run in `dir` at its last checkpoint (for evaluation, trajectories, plots).
+pub fn open_run(dir: &Path) -> Result<PpoTrainer> {
+    let (config, artifact, root) = load_run(dir)?;
+    let mut trainer = PpoTrainer::new(&config, &artifact, root)?;
+    trainer.restore("checkpoint.json", &read(dir, "checkpoint.json")?)?;
+    Ok(trainer)
+}
+
 /// Evaluates the last checkpoint of the run in `dir` over `episodes` episodes with the
-/// deterministic policy (the mean action), from the run's evaluation stream (the first 50 are
-/// `summary.json`'s).
+/// deterministic policy (the mean action), from the run's evaluation stream (the first
+/// `eval_episodes` are `summary.json`'s).
 pub fn evaluate(dir: &Path, episodes: usize) -> Result<PpoSummary> {
     if episodes == 0 || episodes > 100_000 {
         return Err(Error::new(ErrorKind::Usage, "--episodes must be in 1..=100000"));
     }
-    let (config, artifact, root) = load_run(dir)?;
-    let mut trainer = PpoTrainer::new(&config, &artifact, root)?;
-    trainer.restore("checkpoint.json", &read(dir, "checkpoint.json")?)?;
-    Ok(trainer.evaluate(episodes))
+    Ok(open_run(dir)?.evaluate(episodes))
 }

@@ -1,0 +1,45 @@
+//! Where the deterministic policy of a saved PPO run fails: for each failed evaluation
+//! episode, the final position, speed, and distance to every sub-region centre.
+//!
+//! `cargo run --release --example ppo_diag -- RUN_DIR [EPISODES]`
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(dir) = args.first() else {
+        eprintln!("usage: ppo_diag RUN_DIR [EPISODES]");
+        std::process::exit(2);
+    };
+    let episodes = args.get(1).and_then(|n| n.parse().ok()).unwrap_or(50);
+    let mut t = match tlc::runtime::ppo_train::open_run(std::path::Path::new(dir)) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("{}", e.render());
+            std::process::exit(2);
+        }
+    };
+    let mut failures = 0;
+    for e in 0..episodes {
+        let tr = t.trajectory(e);
+        if tr.success {
+            continue;
+        }
+        failures += 1;
+        let n = tr.positions.len();
+        let p = tr.positions[n - 1];
+        let q = tr.positions[n.saturating_sub(2)];
+        let speed = (p[0] - q[0]).hypot(p[1] - q[1]) / 0.1;
+        let d: Vec<String> = tr
+            .sub_regions
+            .iter()
+            .map(|s| format!("{:.3}", (p[0] - s[0]).hypot(p[1] - s[1])))
+            .collect();
+        println!(
+            "episode {e}: end ({:+.3}, {:+.3}) speed {speed:.3} states {:?} distances {}",
+            p[0],
+            p[1],
+            tr.automaton_states[n - 1],
+            d.join(" ")
+        );
+    }
+    println!("{failures} of {episodes} failed");
+}
