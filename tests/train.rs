@@ -114,7 +114,9 @@ fn particle_runs_train_evaluate_and_resume() {
     let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
     assert_eq!(read(&a, "metrics.csv"), read(&b, "metrics.csv"));
     assert_eq!(read(&a, "summary.json"), read(&b, "summary.json"));
-    assert!(read(&a, "learning_curve.png").starts_with(b"\x89PNG"));
+    for png in ["learning_curve.png", "trajectories.png"] {
+        assert!(read(&a, png).starts_with(b"\x89PNG"), "{png}");
+    }
     let o = tlc(&["eval", a.to_str().unwrap(), "--episodes", "3", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

@@ -3,13 +3,49 @@
 
 use std::path::Path;
 
+use super::particle::{Particle, REGION_RADIUS, SUB_NAMES};
+use super::ppo_train::{load_run, open_run, threshold};
 use super::train::read_curve;
 use crate::error::Result;
-use crate::plot;
+use crate::plot::{self, Disc, PlanePanel};
 
-/// Writes `learning_curve.png` of the run in `dir`.
+/// How many evaluation episodes `trajectories.png` draws.
+pub const TRAJECTORIES: usize = 6;
+
+/// Writes `learning_curve.png` and `trajectories.png` (the first evaluation episodes, the
+/// same as `summary.json`'s) of the run in `dir`.
 pub fn write(dir: &Path) -> Result<()> {
     let curve = read_curve(dir)?;
     let title = curve.label.clone();
-    plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])
+    plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])?;
+    let th = threshold(&load_run(dir)?.1);
+    let mut trainer = open_run(dir)?;
+    let panels: Vec<PlanePanel> = (0..TRAJECTORIES)
+        .map(|e| {
+            let t = trainer.trajectory(e);
+            let mut discs: Vec<Disc> = t
+                .regions
+                .iter()
+                .enumerate()
+                .map(|(k, &centre)| Disc {
+                    name: format!("R{}", k + 1),
+                    centre,
+                    radius: REGION_RADIUS,
+                    color: k,
+                })
+                .collect();
+            for (s, &centre) in t.sub_regions.iter().enumerate() {
+                let name = SUB_NAMES[s].to_string();
+                discs.push(Disc { name, centre, radius: th, color: Particle::region_of(s) });
+            }
+            let outcome = if t.success { "success" } else { "failure" };
+            let steps = t.positions.len().saturating_sub(1);
+            PlanePanel {
+                title: format!("episode {e}: {outcome} in {steps} steps"),
+                discs,
+                path: t.positions,
+            }
+        })
+        .collect();
+    plot::plane_trajectories(&dir.join("trajectories.png"), 1.0, &panels)
 }

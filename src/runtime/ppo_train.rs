@@ -584,7 +584,7 @@ struct UpdateStats {
 }
 
 /// The threshold of the particle world: the artifact's constant `th`, 0.1 when it has none.
-fn threshold(artifact: &Artifact) -> f64 {
+pub fn threshold(artifact: &Artifact) -> f64 {
     artifact.consts.iter().find(|(n, _)| n == "th").map_or(0.1, |&(_, v)| v)
 }
 
