@@ -164,3 +164,19 @@ fn horizon_truncates_and_trap_terminates() {
     let t = m.step(&STAY, &mut rng);
     assert!(t.end.terminated && !t.success);
 }
+
+#[test]
+fn progress_potential_counts_the_transitions_each_automaton_still_needs() {
+    let gamma = 0.9;
+    let mut m = mdp("task main = F phi1 & F phi2;", Reward::Progress { gamma });
+    let mut rng = StdRng::seed_from_u64(0);
+    m.reset_with(|g| g.set_cell(1, 3));
+    // distances to acceptance, one atom per step: phi1 = F A | F B: 1; phi2 = F (C & F D): 2;
+    // main = F phi1 & F phi2: 2. At (1,3): Φ = 0.2·(-0.5) - 5 = -5.1.
+    // After (1,2): phi1 accepts (0), phi2 2, main in 1 (1): Φ' = 0.2·(-3.5) - 3 = -3.7.
+    let t = m.step(&DOWN, &mut rng);
+    assert!(close(t.reward, 1.0 + gamma * -3.7 - (-5.1)), "{t:?}");
+    // back to (1,3): no automaton moves; Φ'' = 0.2·(-2.5) - 3 = -3.5
+    let t = m.step(&UP, &mut rng);
+    assert!(close(t.reward, gamma * -3.5 - (-3.7)), "{t:?}");
+}

@@ -40,6 +40,16 @@ pub enum Reward {
         /// The learner's discount.
         gamma: f64,
     },
+    /// Potential-based shaping whose potential also counts automaton progress (beyond the
+    /// paper and SPEC 7's variant): Φ(s̃) = −Σ_i d_i(q_i) + w·ρ(s, D), d_i(q) the fewest
+    /// steps automaton i needs from q to accept when at most one atom holds per step (0 once
+    /// the root accepts). Entering
+    /// a sub-region that advances a sub-task is paid at once, where `Potential`'s Φ drops
+    /// because the dense target moves farther away.
+    Progress {
+        /// The learner's discount.
+        gamma: f64,
+    },
 }
 
 /// Settings of an augmented MDP.
@@ -109,6 +119,9 @@ pub struct Mdp<E: Env> {
     progress: Vec<Guard>,
     dense: HashMap<Vec<u32>, DenseGuard>,
     potential: f64,
+    /// By position in `order`, each state's distance to acceptance (transitions; the trap and
+    /// states that cannot accept count 0, they end the episode or never progress).
+    distance: Vec<Vec<u32>>,
     settings: Settings,
     steps: usize,
 }
@@ -155,6 +168,7 @@ impl<E: Env> Mdp<E> {
             }
         }
         let n = order.len();
+        let distance = order.iter().map(|&t| distances(&tasks[t])).collect();
         let progress = (0..tasks[root].automaton.len() as u32)
             .map(|q| tasks[root].automaton.progress_guard(q))
             .collect();
@@ -173,6 +187,7 @@ impl<E: Env> Mdp<E> {
             hierarchical,
             dense: HashMap::new(),
             potential: 0.0,
+            distance,
             settings,
             steps: 0,
         })
@@ -308,7 +323,7 @@ impl<E: Env> Mdp<E> {
                 let dense = self.flat_rho(q);
                 (dense, 0.0, dense)
             }
-            Reward::Potential { gamma } => {
+            Reward::Potential { gamma } | Reward::Progress { gamma } => {
                 let next = self.phi();
                 let dense = gamma * next - self.potential;
                 self.potential = next;
@@ -339,7 +354,13 @@ impl<E: Env> Mdp<E> {
         } else {
             self.flat_rho(self.states[self.order.len() - 1])
         };
-        self.settings.w * rho
+        let mut phi = self.settings.w * rho;
+        if let Reward::Progress { .. } = self.settings.reward {
+            for (d, &q) in self.distance.iter().zip(&self.states) {
+                phi -= f64::from(d[q as usize]);
+            }
+        }
+        phi
     }
 
     /// ρ at the current state of D^q of the (flat) root in state q.
@@ -437,4 +458,41 @@ pub fn guard_rho(guard: &Guard, atom_rho: impl Fn(usize) -> f64, rho_max: f64) -
             })
         })
         .fold(-rho_max, f64::max)
+}
+
+/// Each state's distance to acceptance: the fewest steps on which at most one atom holds
+/// (regions of a workspace are usually disjoint, so progress comes one atom at a time), by
+/// breadth-first search backwards; states that cannot accept that way (the trap among them)
+/// get 0.
+fn distances(task: &TaskAutomaton) -> Vec<u32> {
+    let a = &task.automaton;
+    let n = a.len();
+    let letters: Vec<u32> =
+        std::iter::once(0).chain((0..task.atoms.len()).map(|i| 1 << i)).collect();
+    let mut preds: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for q in 0..n as u32 {
+        for &l in &letters {
+            let to = a.dfa().step(q, l);
+            if to != q {
+                preds[to as usize].push(q);
+            }
+        }
+    }
+    let mut d = vec![u32::MAX; n];
+    let mut queue = std::collections::VecDeque::new();
+    for q in 0..n as u32 {
+        if a.is_accepting(q) {
+            d[q as usize] = 0;
+            queue.push_back(q);
+        }
+    }
+    while let Some(q) = queue.pop_front() {
+        for &p in &preds[q as usize] {
+            if d[p as usize] == u32::MAX {
+                d[p as usize] = d[q as usize] + 1;
+                queue.push_back(p);
+            }
+        }
+    }
+    d.iter().map(|&x| if x == u32::MAX { 0 } else { x }).collect()
 }

@@ -73,7 +73,9 @@ pub struct PpoMdpConfig {
     pub rho_max: f64,
     /// Whether the root's trap ends an episode.
     pub end_on_trap: bool,
-    /// The reward: `paper` (equation 7 or 11) or `potential` (SPEC 7, with the PPO discount).
+    /// The reward: `paper` (equation 7 or 11), `potential` (SPEC 7, with the PPO discount), or
+    /// `progress` (potential-based, the potential also counting automaton progress; a
+    /// departure, see [`Reward::Progress`]).
     pub reward: RewardName,
 }
 
@@ -292,6 +294,7 @@ impl PpoConfig {
         let reward = match self.mdp.reward {
             RewardName::Paper => Reward::Paper,
             RewardName::Potential => Reward::Potential { gamma: self.gamma },
+            RewardName::Progress => Reward::Progress { gamma: self.gamma },
         };
         Settings {
             w: self.mdp.w,

@@ -22,6 +22,8 @@ pub enum RewardName {
     Paper,
     /// Potential-based shaping (SPEC 7), with the learner's discount.
     Potential,
+    /// Potential-based shaping that also counts automaton progress ([`Reward::Progress`]).
+    Progress,
 }
 
 /// The augmented MDP's settings in a config.
@@ -116,6 +118,7 @@ impl GridConfig {
         let reward = match self.mdp.reward {
             RewardName::Paper => Reward::Paper,
             RewardName::Potential => Reward::Potential { gamma: self.q.gamma },
+            RewardName::Progress => Reward::Progress { gamma: self.q.gamma },
         };
         Settings {
             w: self.mdp.w,
