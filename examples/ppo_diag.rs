@@ -3,6 +3,8 @@
 //!
 //! `cargo run --release --example ppo_diag -- RUN_DIR [EPISODES]`
 
+use std::io::Write;
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(dir) = args.first() else {
@@ -17,6 +19,7 @@ fn main() {
             std::process::exit(2);
         }
     };
+    let mut out = std::io::stdout().lock();
     let mut failures = 0;
     for e in 0..episodes {
         let tr = t.trajectory(e);
@@ -33,13 +36,18 @@ fn main() {
             .iter()
             .map(|s| format!("{:.3}", (p[0] - s[0]).hypot(p[1] - s[1])))
             .collect();
-        println!(
+        // a closed pipe (`| head`) ends the listing quietly
+        let line = writeln!(
+            out,
             "episode {e}: end ({:+.3}, {:+.3}) speed {speed:.3} states {:?} distances {}",
             p[0],
             p[1],
             tr.automaton_states[n - 1],
             d.join(" ")
         );
+        if line.is_err() {
+            return;
+        }
     }
-    println!("{failures} of {episodes} failed");
+    let _ = writeln!(out, "{failures} of {episodes} failed");
 }

@@ -213,3 +213,20 @@ fn learns_an_easy_task() {
     assert!(before <= 0.2, "the untrained policy is at chance: {before}");
     assert!(after.success_rate >= 0.9, "{after:?}");
 }
+
+#[test]
+fn target_kl_stops_the_epochs_early_on_any_thread_count() {
+    let art = particle();
+    let run = |threads: usize, target_kl: Option<f64>| {
+        let cfg = PpoConfig { threads, target_kl, epochs: 8, iterations: 2, ..small() };
+        let mut t = PpoTrainer::new(&cfg, &art, art.root.index()).unwrap();
+        t.iteration().unwrap();
+        t.iteration().unwrap();
+        (t.rows().last().unwrap().gradient_steps, t.checkpoint_json())
+    };
+    let (full, _) = run(2, None);
+    let (early, one) = run(1, Some(1e-6));
+    assert!(early < full, "{early} < {full}");
+    assert_eq!((early, one), run(2, Some(1e-6)));
+    assert!(PpoConfig::from_toml("run.toml", "target_kl = 0.0\n").is_err());
+}

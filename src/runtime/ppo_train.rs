@@ -126,6 +126,9 @@ pub struct PpoConfig {
     pub ent_coef: f64,
     /// Global gradient-norm bound over both networks' parameters (SB3: 0.5).
     pub max_grad_norm: f64,
+    /// Stop an iteration's epochs at the first minibatch whose approximate KL exceeds 1.5 ×
+    /// this, before its step (SB3's `target_kl`; SB3's default: none).
+    pub target_kl: Option<f64>,
     /// Normalise advantages per minibatch (SB3: yes; unbiased std, + 1e-8).
     pub normalize_advantage: bool,
     /// At the horizon, bootstrap the last advantage with V(s_T) (the correct treatment of a
@@ -179,6 +182,7 @@ impl Default for PpoConfig {
             vf_coef: 0.1,
             ent_coef: 0.14,
             max_grad_norm: 0.5,
+            target_kl: None,
             normalize_advantage: true,
             bootstrap_truncated: true,
             policy_hidden: vec![300, 200, 100],
@@ -255,6 +259,9 @@ impl PpoConfig {
             if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
                 return bad(f, "must be in [0, 100]");
             }
+        }
+        if self.target_kl.is_some_and(|t| !(t > 0.0 && t.is_finite())) {
+            return bad("target_kl", "must be a positive number");
         }
         if !(self.max_grad_norm > 0.0 && self.max_grad_norm.is_finite()) {
             return bad("max_grad_norm", "must be a positive number");
@@ -340,7 +347,8 @@ pub struct IterationRow {
     pub success_fraction: f64,
     /// Their mean (undiscounted) return.
     pub mean_return: f64,
-    /// Gradient steps so far (minibatches).
+    /// Gradient steps so far (minibatches, the one that stopped an update on `target_kl`
+    /// included).
     pub gradient_steps: u64,
     /// The mean over the update's minibatches of the clipped surrogate loss.
     pub policy_loss: f64,
@@ -846,11 +854,14 @@ impl PpoTrainer {
         let two = cfg.thread_count() > 1;
         let nets = &mut self.nets;
         let (adam_p, adam_v) = (&mut self.adam_policy, &mut self.adam_value);
-        let norms = Arc::new(Mutex::new([0f64; 2]));
+        // [policy's squared norm, value's, whether the policy's KL says stop]
+        let norms = Arc::new(Mutex::new([0f64; 3]));
+        let stop_kl = cfg.target_kl.map(|t| 1.5 * t);
+        let mut processed = 0u64;
         let barrier = Arc::new(Barrier::new(2));
         let mut policy_half = PolicyHalf::new(&nets.policy);
         let mut value_half = ValueHalf::new(&nets.value);
-        let coef = |sq: [f64; 2]| {
+        let coef = |sq: [f64; 3]| {
             let norm = (sq[0] + sq[1]).sqrt();
             let k = max_norm / (norm + 1e-6);
             (k < 1.0).then_some(k as f32)
@@ -863,19 +874,30 @@ impl PpoTrainer {
                 let policy_half = &mut policy_half;
                 let h = s.spawn(move || {
                     for b in batches {
-                        let sq = policy_half.gradient(policy, data, b, settings);
-                        n1.lock().expect("not poisoned")[0] = sq;
+                        let (sq, kl) = policy_half.gradient(policy, data, b, settings);
+                        {
+                            let mut n = n1.lock().expect("not poisoned");
+                            n[0] = sq;
+                            n[2] = f64::from(u8::from(stop_kl.is_some_and(|s| kl > s)));
+                        }
                         b1.wait();
                         let both = *n1.lock().expect("not poisoned");
+                        if both[2] != 0.0 {
+                            break;
+                        }
                         policy_half.apply(policy, adam_p, coef(both), lo, hi);
                         b1.wait();
                     }
                 });
                 for b in batches {
+                    processed += 1;
                     let sq = value_half.gradient(value, data, b, vf_coef);
                     norms.lock().expect("not poisoned")[1] = sq;
                     barrier.wait();
                     let both = *norms.lock().expect("not poisoned");
+                    if both[2] != 0.0 {
+                        break;
+                    }
                     value_half.apply(value, adam_v, coef(both));
                     barrier.wait();
                 }
@@ -883,9 +905,13 @@ impl PpoTrainer {
             });
         } else {
             for b in &batches {
-                let sp = policy_half.gradient(&nets.policy, &data, b, &settings);
+                processed += 1;
+                let (sp, kl) = policy_half.gradient(&nets.policy, &data, b, &settings);
                 let sv = value_half.gradient(&nets.value, &data, b, vf_coef);
-                let k = coef([sp, sv]);
+                if stop_kl.is_some_and(|s| kl > s) {
+                    break;
+                }
+                let k = coef([sp, sv, 0.0]);
                 policy_half.apply(&mut nets.policy, adam_p, k, lo, hi);
                 value_half.apply(&mut nets.value, adam_v, k);
             }
@@ -893,7 +919,7 @@ impl PpoTrainer {
         UpdateStats {
             policy: policy_half.stats,
             value_loss: value_half.loss,
-            minibatches: batches.len() as u64,
+            minibatches: processed,
             finite: policy_half.finite && value_half.finite,
         }
     }
@@ -1034,14 +1060,15 @@ impl PolicyHalf {
         }
     }
 
-    /// Computes the gradient on minibatch `idx`; returns its squared norm.
+    /// Computes the gradient on minibatch `idx`; returns its squared norm and the approximate
+    /// KL.
     fn gradient(
         &mut self,
         policy: &GaussianPolicy<f32>,
         data: &Samples,
         idx: &[usize],
         settings: &PolicyLossSettings,
-    ) -> f64 {
+    ) -> (f64, f64) {
         gather(&data.obs, idx, &mut self.batch.obs);
         gather(&data.actions, idx, &mut self.batch.actions);
         self.batch.old_log_probs.clear();
@@ -1055,7 +1082,7 @@ impl PolicyHalf {
         self.stats.surrogate += s.surrogate;
         self.stats.approx_kl += s.approx_kl;
         self.stats.clip_fraction += s.clip_fraction;
-        self.grad.square_norm()
+        (self.grad.square_norm(), s.approx_kl)
     }
 
     fn apply(
