@@ -25,6 +25,8 @@ pub enum RewardName {
     Potential,
     /// Potential-based shaping over a reward paid only at acceptance.
     Acceptance,
+    /// Potential-based shaping that also counts automaton progress ([`Reward::Progress`]).
+    Progress,
 }
 
 /// The augmented MDP's settings in a config.
@@ -141,6 +143,7 @@ impl GridConfig {
             RewardName::Paper => Reward::Paper,
             RewardName::Potential => Reward::Potential { gamma: self.q.gamma },
             RewardName::Acceptance => Reward::Acceptance { gamma: self.q.gamma },
+            RewardName::Progress => Reward::Progress { gamma: self.q.gamma },
         };
         Settings {
             w: self.mdp.w,
