@@ -210,6 +210,15 @@ fn runs_have_plots_and_the_reward_trace_adds_up_to_the_returns() {
         tlc(&["plot", out.to_str().unwrap(), out.to_str().unwrap(), "-o", png.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let o = tlc(&[
+        "plot",
+        "--pool",
+        out.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     // without a font, plots are drawn without text
     let bare = dir("bare.png");
     let o = Command::new(env!("CARGO_BIN_EXE_tlc"))

@@ -472,14 +472,18 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
         points.push((num(u)?, num(m)?, num(s)?));
     }
     let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let label = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| {
-            let task = v.get("task")?.as_str()?.to_string();
-            let kind = if v.get("hierarchical")?.as_bool()? { "hierarchical" } else { "flat" };
-            Some(format!("{name}: {task} ({kind})"))
-        })
-        .unwrap_or(name);
+    let label = match run_kind(dir) {
+        Some(kind) => format!("{name}: {kind}"),
+        None => name,
+    };
     Ok(plot::Curve { label, points })
+}
+
+/// What a run directory's `summary.json` says was trained: `main (hierarchical)`.
+pub fn run_kind(dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let task = v.get("task")?.as_str()?;
+    let kind = if v.get("hierarchical")?.as_bool()? { "hierarchical" } else { "flat" };
+    Some(format!("{task} ({kind})"))
 }

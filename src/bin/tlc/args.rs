@@ -194,6 +194,12 @@ pub struct PlotArgs {
     /// The figure's title.
     #[arg(long, value_name = "TEXT", default_value = "Learning curves")]
     pub title: String,
+
+    /// One curve per kind of run (task, hierarchical or flat, from summary.json) instead of one
+    /// per run: the mean of the runs' means, with the standard deviation over all their
+    /// episodes (the paper's Figures 6 and 7, over seeds).
+    #[arg(long)]
+    pub pool: bool,
 }
 
 /// Arguments of `tlc demo`.
