@@ -232,3 +232,28 @@ fn progress_potential_counts_the_transitions_each_automaton_still_needs() {
     let t = m.step(&UP, &mut rng);
     assert!(close(t.reward, gamma * -3.5 - (-3.7)), "{t:?}");
 }
+
+#[test]
+fn guidance_is_the_dense_term_and_its_gradient() {
+    let mut m = mdp("task main = F phi1 & F phi2;", Reward::Paper);
+    let mut rng = StdRng::seed_from_u64(0);
+    // At (1,3), all states 0: D = A | B | C, attained by A (1.5 - 0 - 2 = -0.5); ∂/∂x of
+    // 1.5 - |x - 1| - |y - 1| is 0 at x = 1 (the kink, by central differences), ∂/∂y is -1.
+    m.reset_with(|g| g.set_cell(1, 3));
+    let mut g = Vec::new();
+    m.guidance(&mut g);
+    assert_eq!(g.len(), 3);
+    assert!(close(g[0], -0.5) && g[1].abs() < 1e-9 && (g[2] + 1.0).abs() < 1e-6, "{g:?}");
+    // After A (main in 1, D = C at (1,7)): from (3,2), ρ = 1.5 - 2 - 5, ∂x = -1, ∂y = +1.
+    m.step(&DOWN, &mut rng);
+    m.reset_with(|g| g.set_cell(3, 2));
+    m.set_automaton_states(&[1, 0, 1]);
+    g.clear();
+    m.guidance(&mut g);
+    assert!(close(g[0], -5.5) && (g[1] + 1.0).abs() < 1e-6 && (g[2] - 1.0).abs() < 1e-6, "{g:?}");
+    // Once the root accepts there is nothing left to guide
+    m.set_automaton_states(&[1, 1, 3]);
+    g.clear();
+    m.guidance(&mut g);
+    assert_eq!(g, [0.0; 3]);
+}

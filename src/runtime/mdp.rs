@@ -317,6 +317,43 @@ impl<E: Env> Mdp<E> {
         }
     }
 
+    /// Appends the task's guidance at the current state (beyond the paper, for learners that
+    /// want it): ρ(s, D) of the dense term for the current automaton states (D^q flat,
+    /// D^{q_C} hierarchical), then its gradient with respect to each of the environment's
+    /// observation components, by central differences on the literal that attains it (0
+    /// where that literal does not read the component). All 0 once the root accepts.
+    pub fn guidance(&mut self, out: &mut Vec<f64>) {
+        let n = self.env.observation().len();
+        let start = out.len();
+        out.resize(start + 1 + n, 0.0);
+        if self.root_accepts() {
+            return;
+        }
+        let (rho, lit) = if self.hierarchical {
+            self.dense_rho(false)
+        } else {
+            self.flat_rho(self.states[self.order.len() - 1])
+        };
+        out[start] = rho;
+        let Some((p, positive)) = lit else { return };
+        let (pred, obs) = (&self.preds[p.index()], self.env.observation());
+        let sign = if positive { 1.0 } else { -1.0 };
+        const H: f64 = 1e-5;
+        for (j, g) in out[start + 1..].iter_mut().enumerate() {
+            if !self.var_obs.contains(&j) {
+                continue;
+            }
+            let at = |d: f64| {
+                pred.eval(&|v| {
+                    let k = self.var_obs[v.index()];
+                    obs[k] + if k == j { d } else { 0.0 }
+                })
+                .1
+            };
+            *g = sign * (at(H) - at(-H)) / (2.0 * H);
+        }
+    }
+
     fn evaluate_predicates(&mut self) {
         let n = self.preds.len();
         let cached = self.env.state_count().is_some_and(|c| c * n <= MAX_CACHED_VALUES);

@@ -153,6 +153,11 @@ pub struct PpoConfig {
     /// absolute (a departure from the paper, off by default: the same information, but a
     /// network no longer has to learn the differences; see tools/ppo-repro/README.md).
     pub relative_positions: bool,
+    /// Append the task's guidance to the observation: ρ of the dense term for the current
+    /// automaton states and its gradient with respect to the environment's observation
+    /// (`Mdp::guidance`; a departure from the paper, off by default: it hands the learner the
+    /// direction that the reward's dense term rewards).
+    pub guidance: bool,
     /// Threads for rollouts and evaluation; 0 means `std::thread::available_parallelism`.
     /// Results do not depend on it. The update uses two threads (policy, value) when this
     /// allows more than one.
@@ -192,6 +197,7 @@ impl Default for PpoConfig {
             log_std_max: None,
             automaton_encoding: AutomatonEncoding::Integer,
             relative_positions: false,
+            guidance: false,
             threads: 0,
             checkpoint_every: 10,
             eval_episodes: 50,
@@ -489,8 +495,11 @@ impl Worker {
         }
     }
 
-    fn observe(&mut self, one_hot: bool, relative: bool) {
+    fn observe(&mut self, one_hot: bool, relative: bool, guidance: bool) {
         self.mdp.observe(&mut self.obs64, one_hot);
+        if guidance {
+            self.mdp.guidance(&mut self.obs64);
+        }
         if relative {
             // px, py, vx, vy, then the sub-region centres' (x, y) pairs (SPEC 8.2)
             let (px, py) = (self.obs64[0], self.obs64[1]);
@@ -530,7 +539,7 @@ impl Worker {
         let d = nets.policy.action_size();
         let mut action = vec![0f32; d];
         loop {
-            self.observe(one_hot, config.relative_positions);
+            self.observe(one_hot, config.relative_positions, config.guidance);
             let mean = nets.policy.mean.forward(&self.x, &mut self.pws);
             if deterministic {
                 action.copy_from_slice(mean.as_slice());
@@ -557,7 +566,7 @@ impl Worker {
                     && config.bootstrap_truncated
                     && !deterministic
                 {
-                    self.observe(one_hot, config.relative_positions);
+                    self.observe(one_hot, config.relative_positions, config.guidance);
                     data.last_value = self.value(nets);
                 }
                 break;
@@ -612,7 +621,7 @@ impl PpoTrainer {
             .thread_count()
             .min(config.episodes_per_iteration.max(config.eval_episodes))
             .max(1);
-        let workers = (0..threads)
+        let mut workers = (0..threads)
             .map(|_| {
                 Ok(Worker {
                     mdp: Mdp::new(Particle::new(th)?, artifact, root, config.settings())?,
@@ -626,6 +635,9 @@ impl PpoTrainer {
             .collect::<Result<Vec<_>>>()?;
         let mut probe = Vec::new();
         workers[0].mdp.observe(&mut probe, config.automaton_encoding == AutomatonEncoding::OneHot);
+        if config.guidance {
+            workers[0].mdp.guidance(&mut probe);
+        }
         let obs_size = probe.len();
         let mut rng = StdRng::seed_from_u64(derive(config.seed, STREAM_INIT, 0));
         let sizes = |hidden: &[usize], out: usize| {
