@@ -1,0 +1,35 @@
+//! The particle task of the paper (SPEC 10) learned with configs/particle-guidance.toml (Table 1
+//! and the guidance observation), cut to 150 iterations: hierarchical and flat must both come
+//! from chance to at least 90% success of the deterministic policy. Release mode, about 20 s:
+//! `cargo test --release --test ppo_learning -- --ignored` (CI runs it).
+
+use tlc::artifact::Artifact;
+use tlc::automaton::DEFAULT_MAX_STATES;
+use tlc::runtime::ppo_train::{PpoConfig, PpoTrainer};
+use tlc::span::Source;
+
+fn artifact(flat: bool) -> Artifact {
+    let text = std::fs::read_to_string("fixtures/specs/particle.tl").unwrap();
+    let spec = tlc::load_spec(&Source::new("particle.tl", text), &[]).unwrap();
+    Artifact::compile(&spec, &[], spec.root().unwrap(), flat, DEFAULT_MAX_STATES).unwrap()
+}
+
+#[test]
+#[ignore = "learning test: cargo test --release --test ppo_learning -- --ignored"]
+fn learns_the_particle_task_with_guidance() {
+    let text = std::fs::read_to_string("configs/particle-guidance.toml").unwrap();
+    let mut config = PpoConfig::from_toml("configs/particle-guidance.toml", &text).unwrap();
+    config.iterations = 150;
+    for flat in [false, true] {
+        let art = artifact(flat);
+        let mut t = PpoTrainer::new(&config, &art, art.root.index()).unwrap();
+        let before = t.evaluate(50).success_rate;
+        for _ in 0..config.iterations {
+            t.iteration().unwrap();
+        }
+        let after = t.evaluate(50);
+        eprintln!("flat {flat}: success before {before}, after {after:?}");
+        assert!(before <= 0.1, "flat {flat}: the untrained policy is at chance: {before}");
+        assert!(after.success_rate >= 0.9, "flat {flat}: {after:?}");
+    }
+}
