@@ -5,7 +5,8 @@
 #
 #   tools/ppo-repro/run.sh OUT_DIR [CONFIG.toml] [SEEDS...]
 #
-# Writes OUT_DIR/{hier,flat}-seedN/ (run directories), OUT_DIR/*.log and OUT_DIR/results.md.
+# Writes OUT_DIR/{hier,flat}-seedN/ (run directories), OUT_DIR/*.log, OUT_DIR/results.md and
+# OUT_DIR/learning_curves.png (both variants, pooled over the seeds: the paper's Figure 7).
 set -euo pipefail
 out=${1:?usage: run.sh OUT_DIR [CONFIG.toml] [SEEDS...]}
 config=${2:-}
@@ -13,7 +14,7 @@ shift $(( $# >= 2 ? 2 : $# ))
 seeds=("$@")
 [ ${#seeds[@]} -eq 0 ] && seeds=(1 2 3)
 cd "$(dirname "$0")/../.."
-cargo build --release --example ppo_repro
+cargo build --release --example ppo_repro --bin tlc
 mkdir -p "$out"
 cfg_args=()
 [ -n "$config" ] && cfg_args=(--config "$config")
@@ -47,4 +48,10 @@ sd = statistics.pstdev(r) if len(r) > 1 else 0.0
 print(f"| **{v}** | mean | **{statistics.mean(r):.3f} ± {sd:.3f}** | | |")
 PY
 done
+runs=()
+for variant in hier flat; do
+  for seed in "${seeds[@]}"; do runs+=("$out/$variant-seed$seed"); done
+done
+target/release/tlc plot --pool "${runs[@]}" -o "$out/learning_curves.png" \
+  --title "Particle world: episode length, mean ± std over ${#seeds[@]} seeds"
 cat "$out/results.md"
