@@ -17,7 +17,8 @@
 //! - `checkpoint.json`: networks, Adam states, the iteration count and the metrics so far,
 //!   written atomically (temporary file, then rename) every `checkpoint_every` iterations and
 //!   after the last one;
-//! - `summary.json`: [`PpoSummary`], over `eval_episodes` episodes with the mean action.
+//! - `summary.json`: [`PpoSummary`], over `eval_episodes` episodes with the mean action;
+//! - `learning_curve.png` and `trajectories.png` ([`super::particle_plots`]).
 //!
 //! # Reproducibility
 //!
@@ -1303,6 +1304,7 @@ pub fn train_particle(
     let summary = trainer.evaluate(config.eval_episodes);
     let json = serde_json::to_string_pretty(&summary).expect("summaries serialize");
     write_atomic(out, "summary.json", &format!("{json}\n"))?;
+    super::particle_plots::write(out)?;
     Ok(summary)
 }
 

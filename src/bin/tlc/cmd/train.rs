@@ -126,7 +126,6 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
         ppo_train::train_particle(&config, &art, task.index(), out, args.resume, &mut progress)?
     };
     bar.finish_and_clear();
-    tlc::runtime::particle_plots::write(out)?;
     print_line(&mut std::io::stdout().lock(), &describe(&summary, &args.out))?;
     Ok(Outcome::Yes)
 }
