@@ -57,6 +57,9 @@ pub enum ErrorKind {
     Usage,
     /// A file that cannot be read or written.
     Io,
+    /// Training produced a loss, parameter or sample that is not finite (the run stops and
+    /// keeps its last good checkpoint).
+    Diverged,
     /// A bug in tlc, detected by a consistency check.
     Internal,
 }

@@ -177,6 +177,7 @@ fn divergence_stops_with_an_error_and_keeps_the_last_good_checkpoint() {
     let d = dir("nan");
     let e = train_particle(&cfg, &art, art.root.index(), &d, false, &mut |_| {}).unwrap_err();
     assert!(e.message().contains("not finite"), "{}", e.message());
+    assert_eq!(e.kind(), tlc::ErrorKind::Diverged);
     let saved = String::from_utf8(read(&d, "checkpoint.json")).unwrap();
     assert!(!saved.is_empty());
     assert!(!d.join(".checkpoint.json.tmp").exists());

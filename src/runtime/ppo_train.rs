@@ -795,7 +795,7 @@ impl PpoTrainer {
 
     fn not_finite(&self, what: &str) -> Error {
         Error::new(
-            ErrorKind::Internal,
+            ErrorKind::Diverged,
             format!("training diverged at iteration {}: {what} is not finite", self.iteration + 1),
         )
         .with_help("the last good checkpoint is kept; lower learning_rate or ent_coef, or bound the log-std (log_std_max)")
