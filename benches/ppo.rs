@@ -29,7 +29,10 @@ fn bench(c: &mut Criterion) {
     group.bench_function("iteration (rollout + update)", |b| b.iter(|| t.iteration().unwrap()));
     group.finish();
     let rows = t.rows();
-    let steps = rows.iter().map(|r| r.episode_length_mean * r.episodes as f64).sum::<f64>()
+    let steps = rows
+        .iter()
+        .map(|r| r.episodes.episode_length_mean * r.episodes.episodes as f64)
+        .sum::<f64>()
         / rows.len() as f64;
     let update = t.update_macs_per_sample() as f64 * 2.0 * steps * 10.0;
     let rollout = t.rollout_macs_per_step() as f64 * 2.0 * steps;

@@ -79,12 +79,12 @@ fn run() -> tlc::Result<()> {
         window.push(row.clone());
         if window.len() == every {
             let k = window.len() as f64;
-            let success = window.iter().map(|r| r.success_fraction).sum::<f64>() / k;
-            let length = window.iter().map(|r| r.episode_length_mean).sum::<f64>() / k;
-            let ret = window.iter().map(|r| r.mean_return).sum::<f64>() / k;
+            let success = window.iter().map(|r| r.episodes.success_fraction).sum::<f64>() / k;
+            let length = window.iter().map(|r| r.episodes.episode_length_mean).sum::<f64>() / k;
+            let ret = window.iter().map(|r| r.episodes.mean_return).sum::<f64>() / k;
             println!(
                 "iter {:4}  success {:.3}  length {:6.1}  return {:8.3}  std {:.3}  kl {:.4}  {:.3} s/iter",
-                row.updates,
+                row.episodes.updates,
                 success,
                 length,
                 ret,

@@ -38,13 +38,13 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
-use super::mdp::{Mdp, Reward, Settings};
+use super::mdp::{Mdp, Settings};
 use super::particle::{Particle, SUB_NAMES};
 use super::ppo::{
     policy_loss, value_loss, Minibatch, PolicyLossSettings, PolicyScratch, PolicyStats,
     ValueScratch,
 };
-use super::qlearn::mean_std;
+use super::qlearn::{mean_std, MetricsRow};
 use super::train::RewardName;
 use crate::artifact::Artifact;
 use crate::error::{Error, ErrorKind, Result};
@@ -305,12 +305,7 @@ impl PpoConfig {
     }
 
     fn settings(&self) -> Settings {
-        let reward = match self.mdp.reward {
-            RewardName::Paper => Reward::Paper,
-            RewardName::Potential => Reward::Potential { gamma: self.gamma },
-            RewardName::Acceptance => Reward::Acceptance { gamma: self.gamma },
-            RewardName::Progress => Reward::Progress { gamma: self.gamma },
-        };
+        let reward = self.mdp.reward.with_discount(self.gamma);
         Settings {
             w: self.mdp.w,
             rho_max: self.mdp.rho_max,
@@ -341,20 +336,10 @@ impl PpoConfig {
 /// One row of `metrics.csv`: the episodes of one iteration, and the update that followed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct IterationRow {
-    /// Policy updates so far (one per iteration; the paper's x axis).
-    pub updates: u64,
-    /// Environment steps so far.
-    pub env_steps: u64,
-    /// Episodes collected in this iteration.
-    pub episodes: usize,
-    /// Their mean length.
-    pub episode_length_mean: f64,
-    /// Its standard deviation.
-    pub episode_length_std: f64,
-    /// The fraction that succeeded.
-    pub success_fraction: f64,
-    /// Their mean (undiscounted) return.
-    pub mean_return: f64,
+    /// The episodes of the iteration, in the columns grid runs have too (`updates` counts
+    /// iterations: one policy update each, the paper's x axis).
+    #[serde(flatten)]
+    pub episodes: MetricsRow,
     /// Gradient steps so far (minibatches, the one that stopped an update on `target_kl`
     /// included).
     pub gradient_steps: u64,
@@ -372,19 +357,14 @@ pub struct IterationRow {
     pub action_std: f64,
 }
 
-const CSV_HEADER: &str = "updates,env_steps,episodes,episode_length_mean,episode_length_std,success_fraction,mean_return,gradient_steps,policy_loss,value_loss,entropy,approx_kl,clip_fraction,action_std\n";
+const CSV_COLUMNS: &str =
+    "gradient_steps,policy_loss,value_loss,entropy,approx_kl,clip_fraction,action_std";
 
 impl IterationRow {
     fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            self.updates,
-            self.env_steps,
-            self.episodes,
-            self.episode_length_mean,
-            self.episode_length_std,
-            self.success_fraction,
-            self.mean_return,
+            "{},{},{},{},{},{},{},{}\n",
+            self.episodes.csv(),
             self.gradient_steps,
             self.policy_loss,
             self.value_loss,
@@ -787,13 +767,15 @@ impl PpoTrainer {
         let mb = stats.minibatches.max(1) as f64;
         let stds: Vec<f64> = self.nets.policy.log_std.iter().map(|s| f64::from(*s).exp()).collect();
         let row = IterationRow {
-            updates: self.iteration as u64,
-            env_steps: self.env_steps,
-            episodes: episodes.len(),
-            episode_length_mean: lm,
-            episode_length_std: ls,
-            success_fraction: successes as f64 / episodes.len() as f64,
-            mean_return: mean_std(&returns).0,
+            episodes: MetricsRow {
+                updates: self.iteration as u64,
+                env_steps: self.env_steps,
+                episodes: episodes.len(),
+                episode_length_mean: lm,
+                episode_length_std: ls,
+                success_fraction: successes as f64 / episodes.len() as f64,
+                mean_return: mean_std(&returns).0,
+            },
             gradient_steps: self.gradient_steps,
             policy_loss: stats.policy.surrogate / mb,
             value_loss: stats.value_loss / mb,
@@ -1031,7 +1013,7 @@ impl PpoTrainer {
 
     /// `metrics.csv` as it stands.
     pub fn metrics_csv(&self) -> String {
-        let mut s = String::from(CSV_HEADER);
+        let mut s = format!("{},{CSV_COLUMNS}\n", MetricsRow::CSV_HEADER);
         self.csv.iter().for_each(|l| s.push_str(l));
         s
     }

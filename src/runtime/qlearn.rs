@@ -137,6 +137,26 @@ pub struct MetricsRow {
     pub mean_return: f64,
 }
 
+impl MetricsRow {
+    /// The CSV header of these columns (no newline).
+    pub const CSV_HEADER: &'static str =
+        "updates,env_steps,episodes,episode_length_mean,episode_length_std,success_fraction,mean_return";
+
+    /// The row's CSV cells (no newline).
+    pub fn csv(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{}",
+            self.updates,
+            self.env_steps,
+            self.episodes,
+            self.episode_length_mean,
+            self.episode_length_std,
+            self.success_fraction,
+            self.mean_return
+        )
+    }
+}
+
 /// Mean and population standard deviation.
 pub fn mean_std(values: &[f64]) -> (f64, f64) {
     if values.is_empty() {

@@ -29,6 +29,18 @@ pub enum RewardName {
     Progress,
 }
 
+impl RewardName {
+    /// The reward it names, the shaped ones with the learner's discount `gamma`.
+    pub fn with_discount(self, gamma: f64) -> Reward {
+        match self {
+            RewardName::Paper => Reward::Paper,
+            RewardName::Potential => Reward::Potential { gamma },
+            RewardName::Acceptance => Reward::Acceptance { gamma },
+            RewardName::Progress => Reward::Progress { gamma },
+        }
+    }
+}
+
 /// The augmented MDP's settings in a config.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -139,12 +151,7 @@ impl GridConfig {
     }
 
     fn settings(&self) -> Settings {
-        let reward = match self.mdp.reward {
-            RewardName::Paper => Reward::Paper,
-            RewardName::Potential => Reward::Potential { gamma: self.q.gamma },
-            RewardName::Acceptance => Reward::Acceptance { gamma: self.q.gamma },
-            RewardName::Progress => Reward::Progress { gamma: self.q.gamma },
-        };
+        let reward = self.mdp.reward.with_discount(self.q.gamma);
         Settings {
             w: self.mdp.w,
             rho_max: self.mdp.rho_max,
@@ -412,18 +419,10 @@ fn write_run(
         Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", out.display()))
     };
     std::fs::create_dir_all(out).map_err(io)?;
-    let mut csv = String::from("updates,env_steps,episodes,episode_length_mean,episode_length_std,success_fraction,mean_return\n");
+    let mut csv = format!("{}\n", qlearn::MetricsRow::CSV_HEADER);
     for r in rows {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
-            r.updates,
-            r.env_steps,
-            r.episodes,
-            r.episode_length_mean,
-            r.episode_length_std,
-            r.success_fraction,
-            r.mean_return
-        ));
+        csv.push_str(&r.csv());
+        csv.push('\n');
     }
     let files = [
         ("config.toml", toml::to_string(config).expect("configs serialize")),

@@ -90,6 +90,7 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
     // the running success rate: over the last 10 iterations
     let mut recent = std::collections::VecDeque::new();
     let mut progress = |row: &ppo_train::IterationRow| {
+        let row = &row.episodes;
         recent.push_back(row.success_fraction);
         if recent.len() > 10 {
             recent.pop_front();
