@@ -1045,6 +1045,19 @@ impl<'a> Parser<'a> {
     // Labels and acceptance conditions
     // -----------------------------------------------------------------------------------------
 
+    /// A `label` if the input starts with `[`.
+    fn optional_label(
+        &self,
+        i: In<'a>,
+        checks: &mut Vec<Check>,
+    ) -> PResult<'a, (Option<Label>, Option<Span>)> {
+        if self.peek(i)?.0 != Tok::Sym(Sym::LBracket) {
+            return Ok((i, (None, None)));
+        }
+        let (i, (label, span)) = self.label(i, checks)?;
+        Ok((i, (Some(label), Some(span))))
+    }
+
     /// `label ::= "[" label-expr "]"`; `i` is at the `[`. Returns the label and the span of
     /// the brackets.
     fn label(&self, i: In<'a>, checks: &mut Vec<Check>) -> PResult<'a, (Label, Span)> {
@@ -1289,13 +1302,7 @@ impl<'a> Parser<'a> {
     /// `state-name ::= "State:" label? INT STRING? acc-sig?`; `i` is just after `State:`, at
     /// `keyword`.
     fn state_name(&self, keyword: Span, i: In<'a>, d: &mut Draft) -> PResult<'a, OpenState> {
-        let (tok, _, _) = self.peek(i)?;
-        let (i, label, label_span) = if tok == Tok::Sym(Sym::LBracket) {
-            let (i, (label, span)) = self.label(i, &mut d.checks)?;
-            (i, Some(label), Some(span))
-        } else {
-            (i, None, None)
-        };
+        let (i, (label, label_span)) = self.optional_label(i, &mut d.checks)?;
         let what = if label.is_some() {
             "the state number after the label"
         } else {
@@ -1329,13 +1336,7 @@ impl<'a> Parser<'a> {
 
     /// `edge ::= label? state-conj acc-sig?`; returns the edge and the span of its label.
     fn edge(&self, i: In<'a>, d: &mut Draft) -> PResult<'a, (EdgeDef, Option<Span>)> {
-        let (tok, _, _) = self.peek(i)?;
-        let (i, label, label_span) = if tok == Tok::Sym(Sym::LBracket) {
-            let (i, (label, span)) = self.label(i, &mut d.checks)?;
-            (i, Some(label), Some(span))
-        } else {
-            (i, None, None)
-        };
+        let (i, (label, label_span)) = self.optional_label(i, &mut d.checks)?;
         let i = match label_span {
             Some(_) => {
                 let (tok, _, _) = self.peek(i)?;

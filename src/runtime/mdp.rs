@@ -149,7 +149,8 @@ pub struct Mdp<E: Env> {
     /// map.
     dense_table: Vec<Option<DenseGuard>>,
     dense: FxHashMap<u64, DenseGuard>,
-    /// Predicate values (holds, ρ) by state, for environments with finitely many states.
+    /// Predicate values (holds, ρ) by state, for environments with finitely many states
+    /// (empty for the others, and where the table would be too large).
     cache: Vec<Option<Box<[PredicateValue]>>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
@@ -210,6 +211,14 @@ impl<E: Env> Mdp<E> {
             )));
         }
         let n = order.len();
+        let cache = match env.state_count() {
+            Some(c)
+                if c.checked_mul(artifact.preds.len()).is_some_and(|v| v <= MAX_CACHED_VALUES) =>
+            {
+                vec![None; c]
+            }
+            _ => Vec::new(),
+        };
         let distance = order.iter().map(|&t| distances(&tasks[t])).collect();
         let progress = (0..tasks[root].automaton.len() as u32)
             .map(|q| tasks[root].automaton.progress_guard(q))
@@ -233,7 +242,7 @@ impl<E: Env> Mdp<E> {
                 Vec::new()
             },
             dense: FxHashMap::default(),
-            cache: Vec::new(),
+            cache,
             radix,
             potential: 0.0,
             distance,
@@ -287,8 +296,7 @@ impl<E: Env> Mdp<E> {
 
     /// Whether the root accepts.
     pub fn root_accepts(&self) -> bool {
-        let last = self.order.len() - 1;
-        self.tasks[self.order[last]].automaton.is_accepting(self.states[last])
+        self.is_accepting_tuple(&self.states)
     }
 
     /// Whether the root accepts in the automaton-state tuple `states`.
@@ -329,11 +337,7 @@ impl<E: Env> Mdp<E> {
         if self.root_accepts() {
             return;
         }
-        let (rho, lit) = if self.hierarchical {
-            self.dense_rho(false)
-        } else {
-            self.flat_rho(self.states[self.order.len() - 1])
-        };
+        let (rho, lit) = self.dense_term(false);
         out[start] = rho;
         let Some((p, positive)) = lit else { return };
         let (pred, obs) = (&self.preds[p.index()], self.env.observation());
@@ -355,11 +359,10 @@ impl<E: Env> Mdp<E> {
     }
 
     fn evaluate_predicates(&mut self) {
-        let n = self.preds.len();
-        let cached = self.env.state_count().is_some_and(|c| c * n <= MAX_CACHED_VALUES);
+        let cached = !self.cache.is_empty();
         let state = if cached { self.env.state_index() } else { 0 };
         if cached {
-            if let Some(Some(values)) = self.cache.get(state) {
+            if let Some(values) = &self.cache[state] {
                 for (i, &(holds, rho)) in values.iter().enumerate() {
                     self.holds[i] = holds;
                     self.rho[i] = rho;
@@ -375,9 +378,6 @@ impl<E: Env> Mdp<E> {
             self.rho[i] = rho.clamp(-rho_max, rho_max);
         }
         if cached {
-            if self.cache.len() <= state {
-                self.cache.resize(self.env.state_count().unwrap_or(0).max(state + 1), None);
-            }
             self.cache[state] =
                 Some(self.holds.iter().copied().zip(self.rho.iter().copied()).collect());
         }
@@ -437,35 +437,29 @@ impl<E: Env> Mdp<E> {
         let root = &self.tasks[self.order[last]].automaton;
         let (q, q2) = (self.previous[last], self.states[last]);
         let left = q2 != q && root.trap() != Some(q2);
-        let sparse = f64::from(u8::from(left));
-        let witness;
-        let (reward, sparse, dense) = match self.settings.reward {
-            Reward::Paper if self.hierarchical => {
-                let (rho, lit) = self.dense_rho(true);
-                witness = lit;
-                let dense = self.settings.w * rho;
-                (sparse + dense, sparse, dense)
-            }
+        let success = self.root_accepts();
+        let sparse = match self.settings.reward {
+            Reward::Paper if !self.hierarchical => false,
+            Reward::Acceptance { .. } => success,
+            _ => left,
+        };
+        let sparse = f64::from(u8::from(sparse));
+        let (dense, witness) = match self.settings.reward {
+            // equation 7 is ρ itself; equation 11 weighs it by w
             Reward::Paper => {
-                let (dense, lit) = self.flat_rho(q);
-                witness = lit;
-                (dense, 0.0, dense)
+                let (rho, lit) = self.dense_term(true);
+                (if self.hierarchical { self.settings.w * rho } else { rho }, lit)
             }
             Reward::Potential { gamma }
             | Reward::Acceptance { gamma }
             | Reward::Progress { gamma } => {
                 let (next, lit) = self.phi();
-                witness = lit;
                 let dense = gamma * next - self.potential;
                 self.potential = next;
-                let sparse = match self.settings.reward {
-                    Reward::Acceptance { .. } => f64::from(u8::from(self.root_accepts())),
-                    _ => sparse,
-                };
-                (sparse + dense, sparse, dense)
+                (dense, lit)
             }
         };
-        let success = self.root_accepts();
+        let reward = sparse + dense;
         let terminated = success || (self.settings.end_on_trap && self.root_in_trap());
         let truncated = !terminated && self.steps >= self.settings.horizon;
         Transition {
@@ -485,11 +479,7 @@ impl<E: Env> Mdp<E> {
         if self.root_accepts() {
             return (0.0, None);
         }
-        let (rho, lit) = if self.hierarchical {
-            self.dense_rho(false)
-        } else {
-            self.flat_rho(self.states[self.order.len() - 1])
-        };
+        let (rho, lit) = self.dense_term(false);
         let mut phi = self.settings.w * rho;
         if let Reward::Progress { .. } = self.settings.reward {
             for (d, &q) in self.distance.iter().zip(&self.states) {
@@ -497,6 +487,17 @@ impl<E: Env> Mdp<E> {
             }
         }
         (phi, lit)
+    }
+
+    /// ρ(s, D) at the current state, with D from the automaton states before the move
+    /// (`previous`) or now: D^q for a flat root, D^{q_C} for a hierarchical one.
+    fn dense_term(&mut self, previous: bool) -> (f64, Option<Literal>) {
+        if self.hierarchical {
+            self.dense_rho(previous)
+        } else {
+            let states = if previous { &self.previous } else { &self.states };
+            self.flat_rho(states[states.len() - 1])
+        }
     }
 
     /// ρ at the current state of D^q of the (flat) root in state q.

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::particle::{Particle, REGION_RADIUS, SUB_NAMES};
-use super::ppo_train::{load_run, open_run, threshold};
+use super::ppo_train::open_run;
 use super::train::read_curve;
 use crate::error::Result;
 use crate::plot::{self, Disc, PlanePanel};
@@ -18,8 +18,8 @@ pub fn write(dir: &Path) -> Result<()> {
     let curve = read_curve(dir)?;
     let title = curve.label.clone();
     plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])?;
-    let th = threshold(&load_run(dir)?.1);
     let mut trainer = open_run(dir)?;
+    let th = trainer.threshold();
     let panels: Vec<PlanePanel> = (0..TRAJECTORIES)
         .map(|e| {
             let t = trainer.trajectory(e);

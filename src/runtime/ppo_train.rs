@@ -46,6 +46,7 @@ use super::ppo::{
 };
 use super::qlearn::{mean_std, MetricsRow};
 use super::train::RewardName;
+use super::write_atomic;
 use crate::artifact::Artifact;
 use crate::error::{Error, ErrorKind, Result};
 use crate::nn::adam::Adam;
@@ -585,7 +586,7 @@ struct UpdateStats {
 }
 
 /// The threshold of the particle world: the artifact's constant `th`, 0.1 when it has none.
-pub fn threshold(artifact: &Artifact) -> f64 {
+fn threshold(artifact: &Artifact) -> f64 {
     artifact.consts.iter().find(|(n, _)| n == "th").map_or(0.1, |&(_, v)| v)
 }
 
@@ -667,6 +668,11 @@ impl PpoTrainer {
     /// The metrics rows so far.
     pub fn rows(&self) -> &[IterationRow] {
         &self.rows
+    }
+
+    /// The particle world's threshold th (the sub-regions' radius).
+    pub fn threshold(&self) -> f64 {
+        self.workers[0].mdp.env().th()
     }
 
     /// The observation width the networks read.
@@ -1208,15 +1214,6 @@ fn unbits(p: &mut dyn Params<f32>, b: &[Vec<u32>]) -> std::result::Result<(), St
 
 fn io_error(path: &Path, e: std::io::Error) -> Error {
     Error::new(ErrorKind::Io, format!("cannot write `{}`: {e}", path.display()))
-}
-
-/// Writes `text` to `dir/name` through a temporary file and a rename, so that the file is
-/// either the old one or the new one, never half written.
-fn write_atomic(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let path = dir.join(name);
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text).map_err(|e| io_error(&tmp, e))?;
-    std::fs::rename(&tmp, &path).map_err(|e| io_error(&path, e))
 }
 
 fn read(dir: &Path, name: &str) -> Result<String> {

@@ -434,10 +434,7 @@ fn write_run(
         ("qtable.json", q.to_json()),
     ];
     for (name, text) in files {
-        let path = out.join(name);
-        let tmp = out.join(format!(".{name}.tmp"));
-        std::fs::write(&tmp, text).map_err(io)?;
-        std::fs::rename(&tmp, &path).map_err(io)?;
+        super::write_atomic(out, name, &text)?;
     }
     Ok(())
 }

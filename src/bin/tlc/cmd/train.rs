@@ -74,19 +74,40 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to grid runs"));
     }
     let out = Path::new(&args.out);
-    let saved = out.join("checkpoint.json").exists();
-    let mut config = match &args.config {
-        Some(path) => {
-            let source = read_source(path)?;
-            Some(PpoConfig::from_toml(source.name(), source.text())?)
+    // --resume without --config continues with the run's own config and artifact
+    let from_checkpoint =
+        args.resume && args.config.is_none() && out.join("checkpoint.json").exists();
+    let (config, art, root) = if from_checkpoint {
+        if args.seed.is_some() || args.fsa.is_some() {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                "a resumed run keeps its seed and artifact: drop --seed and --fsa",
+            ));
         }
-        None => None,
+        ppo_train::load_run(out)?
+    } else {
+        let Some(fsa) = args.fsa.as_deref() else {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                format!("`{}` has no checkpoint to resume from", out.display()),
+            )
+            .with_help("start the run with --fsa"));
+        };
+        let mut config = match &args.config {
+            Some(path) => {
+                let source = read_source(path)?;
+                PpoConfig::from_toml(source.name(), source.text())?
+            }
+            None => PpoConfig::default(),
+        };
+        if let Some(seed) = args.seed {
+            config.seed = seed;
+        }
+        let art = artifact(fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
+        let root = art.select_task(args.task.as_deref())?.index();
+        (config, art, root)
     };
-    if let (Some(seed), Some(c)) = (args.seed, config.as_mut()) {
-        c.seed = seed;
-    }
-    let iterations = config.as_ref().map_or(PpoConfig::default().iterations, |c| c.iterations);
-    let bar = progress_bar(iterations as u64, "iterations");
+    let bar = progress_bar(config.iterations as u64, "iterations");
     // the running success rate: over the last 10 iterations
     let mut recent = std::collections::VecDeque::new();
     let mut progress = |row: &ppo_train::IterationRow| {
@@ -102,30 +123,7 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
             row.episode_length_mean
         ));
     };
-    let summary = if args.resume && saved && config.is_none() {
-        if args.seed.is_some() || args.fsa.is_some() {
-            return Err(Error::new(
-                ErrorKind::Usage,
-                "a resumed run keeps its seed and artifact: drop --seed and --fsa",
-            ));
-        }
-        ppo_train::resume_particle(out, None, &mut progress)?
-    } else {
-        let Some(fsa) = args.fsa.as_deref() else {
-            return Err(Error::new(
-                ErrorKind::Usage,
-                format!("`{}` has no checkpoint to resume from", out.display()),
-            )
-            .with_help("start the run with --fsa"));
-        };
-        let mut config = config.unwrap_or_default();
-        if let Some(seed) = args.seed {
-            config.seed = seed;
-        }
-        let art = artifact(fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
-        let task = art.select_task(args.task.as_deref())?;
-        ppo_train::train_particle(&config, &art, task.index(), out, args.resume, &mut progress)?
-    };
+    let summary = ppo_train::train_particle(&config, &art, root, out, args.resume, &mut progress)?;
     bar.finish_and_clear();
     print_line(&mut std::io::stdout().lock(), &describe(&summary, &args.out))?;
     Ok(Outcome::Yes)
