@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use serde_json::{json, Value};
 
-use crate::automaton::{Automaton, Guard, GuardSyntax, Nfa, MAX_ATOMS};
+use crate::automaton::{Automaton, Cube, Guard, GuardSyntax, Letters, Nfa, MAX_ATOMS};
 use crate::error::{Error, ErrorKind, Result};
 use crate::span::Source;
 
@@ -40,8 +40,38 @@ pub fn spin_guard(guard: &Guard, names: &[String]) -> String {
     guard.write(names, &GuardSyntax::SPIN)
 }
 
-/// The automaton as a Lomap-style JSON value.
-pub fn to_lomap(name: &str, automaton: &Automaton, names: &[String]) -> Value {
+/// The most propositions of an automaton written for Lomap: its `input` lists every enabling
+/// valuation of an edge by design, up to 2^props per edge.
+pub const LOMAP_MAX_ATOMS: usize = 16;
+
+/// The bitmaps of the valuations a guard enables, sorted (bit i is proposition i).
+fn enabling_bitmaps(guard: &Guard, atoms: usize) -> Vec<u64> {
+    let mut out: Vec<u64> = Vec::new();
+    for c in guard.cubes() {
+        let free: Vec<usize> = (0..atoms).filter(|i| c.care() >> i & 1 == 0).collect();
+        for k in 0..1u64 << free.len() {
+            let letter =
+                free.iter().enumerate().fold(c.value(), |l, (j, &i)| l | (k >> j & 1) << i);
+            out.push(letter);
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// The automaton as a Lomap-style JSON value; an error past [`LOMAP_MAX_ATOMS`] propositions.
+pub fn to_lomap(name: &str, automaton: &Automaton, names: &[String]) -> Result<Value> {
+    if names.len() > LOMAP_MAX_ATOMS {
+        return Err(Error::new(
+            ErrorKind::TooLarge,
+            format!(
+                "`{name}` reads {} propositions; a Lomap file lists every enabling valuation of each edge, so tlc writes at most {LOMAP_MAX_ATOMS}",
+                names.len()
+            ),
+        )
+        .with_help("export it as HOA (`tlc hoa`), whose labels are formulas"));
+    }
     let props: serde_json::Map<String, Value> =
         names.iter().enumerate().map(|(i, n)| (n.clone(), json!(1u64 << i))).collect();
     let nodes: Vec<String> =
@@ -50,8 +80,7 @@ pub fn to_lomap(name: &str, automaton: &Automaton, names: &[String]) -> Value {
         .edges()
         .iter()
         .map(|e| {
-            let input: Vec<u32> =
-                (0..automaton.dfa().letters() as u32).filter(|&l| e.guard.covers(l)).collect();
+            let input = enabling_bitmaps(&e.guard, names.len());
             let guard = spin_guard(&e.guard, names);
             json!([nodes[e.from as usize], nodes[e.to as usize], {
                 "weight": 0,
@@ -66,14 +95,14 @@ pub fn to_lomap(name: &str, automaton: &Automaton, names: &[String]) -> Value {
         .map(|q| &nodes[q])
         .collect();
     finals.sort();
-    json!({
+    Ok(json!({
         "name": name,
         "props": props,
         "multi": false,
         "init": { "T0_init": 1 },
         "final": finals,
         "graph": { "nodes": nodes, "edges": edges },
-    })
+    }))
 }
 
 /// Reads a Lomap-style JSON automaton: the propositions (ordered by their bits), and the
@@ -107,8 +136,8 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
     }
     let names: Vec<String> = by_bit.iter().map(|(_, n)| n.clone()).collect();
     // letter bit i <-> the i-th smallest proposition bit
-    let to_letter = |bitmap: u64| -> Option<usize> {
-        let mut letter = 0usize;
+    let to_letter = |bitmap: u64| -> Option<u64> {
+        let mut letter = 0u64;
         let mut rest = bitmap;
         for (i, (b, _)) in by_bit.iter().enumerate() {
             if bitmap & b != 0 {
@@ -161,7 +190,8 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
     {
         accepting[node(f, &format!("$.final[{i}]"))? as usize] = true;
     }
-    let letters = 1usize << names.len();
+    let atoms = names.len();
+    let full = crate::automaton::full_mask(atoms);
     let mut edges = Vec::new();
     let list = graph
         .get("edges")
@@ -179,7 +209,7 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
             .get("input")
             .and_then(Value::as_array)
             .ok_or_else(|| bad(&format!("{path}[2].input"), "missing: a list of bitmaps".into()))?;
-        let mut set = vec![false; letters];
+        let mut set = Letters::none(atoms);
         for (j, b) in input.iter().enumerate() {
             let letter = b.as_u64().and_then(to_letter).ok_or_else(|| {
                 bad(
@@ -187,7 +217,7 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
                     format!("`{b}` is not a bitmap of the propositions"),
                 )
             })?;
-            set[letter] = true;
+            set = set.or(&Cube::new(full, letter).letters(atoms));
         }
         edges.push((from, set, to));
     }

@@ -11,7 +11,12 @@
 //! accepting state and 0 elsewhere. The terminal states are the accepting state and the trap;
 //! no edge leaves a terminal state.
 
-use crate::automaton::{Automaton, GuardSyntax, MAX_ATOMS};
+use crate::automaton::{Automaton, GuardSyntax};
+use crate::error::{Error, ErrorKind, Result};
+
+/// The most atoms a reward machine file can name: that project reads one character per
+/// proposition, and tlc uses the letters `a`–`z`, then `A`–`Z`.
+pub const RM_MAX_ATOMS: usize = 52;
 
 /// The one-character names of the atoms, and whether they differ from `names`.
 pub fn letters(names: &[String]) -> (Vec<String>, bool) {
@@ -22,12 +27,25 @@ pub fn letters(names: &[String]) -> (Vec<String>, bool) {
     if single && distinct.len() == names.len() {
         return (names.to_vec(), false);
     }
-    debug_assert!(names.len() <= MAX_ATOMS && MAX_ATOMS <= 26);
-    ((0..names.len()).map(|i| ((b'a' + i as u8) as char).to_string()).collect(), true)
+    debug_assert!(names.len() <= RM_MAX_ATOMS);
+    let letter = |i: usize| {
+        let c = if i < 26 { b'a' + i as u8 } else { b'A' + (i - 26) as u8 };
+        (c as char).to_string()
+    };
+    ((0..names.len()).map(letter).collect(), true)
 }
 
-/// The automaton as a reward machine.
-pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> String {
+/// The automaton as a reward machine; an error past [`RM_MAX_ATOMS`] atoms.
+pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> Result<String> {
+    if names.len() > RM_MAX_ATOMS {
+        return Err(Error::new(
+            ErrorKind::TooLarge,
+            format!(
+                "{} atoms; a reward machine file names each with one character, so tlc writes at most {RM_MAX_ATOMS}",
+                names.len()
+            ),
+        ));
+    }
     let (short, mapped) = letters(names);
     let mut out = String::from("0 # initial state");
     if mapped {
@@ -50,5 +68,5 @@ pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> String {
             e.guard.write(&short, &GuardSyntax::REWARD_MACHINE)
         ));
     }
-    out
+    Ok(out)
 }

@@ -145,7 +145,7 @@ fn structural_invariants_of_the_paper_automata() {
         let s = spec(file);
         for t in s.tasks() {
             let a = task(&s, &t.name).automaton;
-            let letters = a.dfa().letters() as u32;
+            let letters = 1u64 << a.dfa().atoms();
             let accepting: Vec<u32> = (0..a.len() as u32).filter(|&q| a.is_accepting(q)).collect();
             assert_eq!(accepting.len(), 1, "{file} {}: one accepting state", t.name);
             assert!((0..letters).all(|l| a.dfa().step(accepting[0], l) == accepting[0]));
@@ -187,7 +187,12 @@ fn products_of_definition_3() {
         });
         let mut ids = atoms.atoms();
         ids.sort();
-        let dfa = tlc::automaton::translate(&atoms, &ids, DEFAULT_MAX_STATES).unwrap();
+        let dfa = tlc::automaton::translate(
+            &atoms,
+            &ids,
+            &tlc::automaton::Limits::new(DEFAULT_MAX_STATES),
+        )
+        .unwrap();
         TaskAutomaton { atoms: ids, automaton: Automaton::new(&dfa) }
     };
     let r1 = one("F r11 | (F r12 & F r13)");

@@ -64,9 +64,9 @@ proptest! {
             let mut letter = 0;
             for (bit, atom) in flat.atoms.iter().enumerate() {
                 let tlc::logic::Atom::Pred(p) = atom else { unreachable!() };
-                letter |= u32::from(spec.pred(*p).eval(&|v| tr.value(t, cols[v.index()])).0) << bit;
+                letter |= u64::from(spec.pred(*p).eval(&|v| tr.value(t, cols[v.index()])).0) << bit;
             }
-            q = flat.automaton.dfa().step(q, letter);
+            q = flat.automaton.step(q, letter);
             got.push(flat.automaton.is_accepting(q));
         }
         prop_assert_eq!(got, expected, "flat: {}", text);

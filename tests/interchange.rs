@@ -18,9 +18,12 @@ fn compile(file: &str) -> Artifact {
 
 /// Lomap out and back in: determinised and minimised, the very same automaton.
 fn lomap_round_trip(name: &str, a: &Automaton, names: &[String]) -> (Vec<String>, Automaton) {
-    let text = serde_json::to_string(&tlc::lomap::to_lomap(name, a, names)).unwrap();
+    let text = serde_json::to_string(&tlc::lomap::to_lomap(name, a, names).unwrap()).unwrap();
     let (back_names, nfa) = tlc::lomap::from_lomap(&Source::new("x.json", text)).unwrap();
-    (back_names, Automaton::new(&nfa.determinize(DEFAULT_MAX_STATES).unwrap()))
+    (
+        back_names,
+        Automaton::new(&nfa.determinize(&tlc::automaton::Limits::new(DEFAULT_MAX_STATES)).unwrap()),
+    )
 }
 
 #[test]
@@ -53,7 +56,7 @@ proptest! {
 fn lomap_layout() {
     let art = compile("grid.tl");
     let phi2 = &art.tasks[1];
-    let v = tlc::lomap::to_lomap("phi2", &phi2.automaton.automaton, &phi2.atom_names);
+    let v = tlc::lomap::to_lomap("phi2", &phi2.automaton.automaton, &phi2.atom_names).unwrap();
     assert_eq!(v["props"], serde_json::json!({"C": 1, "D": 2}));
     assert_eq!(v["init"], serde_json::json!({"T0_init": 1}));
     assert_eq!(v["final"], serde_json::json!(["accept_all"]));
@@ -128,7 +131,7 @@ fn reward_machines_read_as_the_automaton() {
     let art = compile("particle.tl");
     for t in &art.tasks {
         let a = &t.automaton.automaton;
-        let text = tlc::reward_machine::to_reward_machine(a, &t.atom_names);
+        let text = tlc::reward_machine::to_reward_machine(a, &t.atom_names).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         let strip = |l: &str| l.split('#').next().unwrap().trim().to_string();
         assert_eq!(strip(lines[0]), "0");
@@ -155,7 +158,7 @@ fn reward_machines_read_as_the_automaton() {
             })
             .collect();
         for q in (0..a.len() as u32).filter(|q| !terminal.contains(q)) {
-            for l in 0..a.dfa().letters() as u32 {
+            for l in 0..1u64 << a.dfa().atoms() {
                 let props: String = (0..letters.len())
                     .filter(|i| l >> i & 1 == 1)
                     .map(|i| letters[i].clone())

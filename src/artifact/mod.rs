@@ -603,9 +603,8 @@ impl Loader<'_> {
                 return Err(bad(&format!("{spath}.trap"), format!("state {q} {why}")));
             }
             let stored = guard(&s.progress.cubes, &format!("{spath}.progress"), &s.progress.guard)?;
-            let derived = automaton.progress_guard(q as u32);
-            let letters = 1u32 << k;
-            if (0..letters).any(|l| stored.covers(l) != derived.covers(l)) {
+            if stored.letters(k) != automaton.progress_letters(q as u32) {
+                let derived = automaton.progress_guard(q as u32);
                 return Err(bad(
                     &format!("{spath}.progress"),
                     format!(

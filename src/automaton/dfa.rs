@@ -1,40 +1,82 @@
-//! Complete DFAs over explicit letters, minimisation with canonical numbering, and the
-//! synchronous composition of several DFAs (products and hierarchies).
+//! Complete DFAs with symbolic edges, minimisation with canonical numbering, the synchronous
+//! composition of several DFAs (products and hierarchies), and the determinisation of imports.
+//!
+//! Every edge carries a [`Letters`] diagram, so no operation here enumerates the 2^atoms
+//! letters: the cost follows the states and edges.
 
-use std::collections::HashMap;
+use std::collections::VecDeque;
 
+use rustc_hash::FxHashMap;
+
+use super::letters::{Input, Letters};
+use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
 
-/// A complete deterministic automaton over the 2^atoms valuations of its atoms (bit i of a
-/// letter is atom i). State 0 is initial. It accepts a word when the state after its last
-/// letter is accepting.
+/// A complete deterministic automaton over valuations of its atoms (bit i of a letter is atom
+/// i). State 0 is initial. It accepts a word when the state after its last letter is accepting.
+///
+/// Each state has one edge per target: the edges' letter sets are non-empty, pairwise disjoint,
+/// and cover every letter; they are ordered by target.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Dfa {
     atoms: usize,
-    delta: Vec<u32>,
+    out: Vec<Vec<(u32, Letters)>>,
     accepting: Vec<bool>,
 }
 
 impl Dfa {
-    /// A DFA from its transition table (`delta[state * 2^atoms + letter]`) and accepting flags.
+    /// A DFA from each state's edges (target, letters) and the accepting flags. Edges to the
+    /// same target are merged, empty ones dropped, and each state's edges sorted by target.
     ///
     /// # Panics
-    /// If the table does not have one entry per state and letter, or names a missing state.
-    pub fn new(atoms: usize, delta: Vec<u32>, accepting: Vec<bool>) -> Dfa {
-        assert_eq!(delta.len(), accepting.len() << atoms, "one transition per state and letter");
-        assert!(delta.iter().all(|&t| (t as usize) < accepting.len()), "targets exist");
+    /// If a target is missing, or (in debug builds) a state's edges overlap or miss a letter.
+    pub fn new(atoms: usize, out: Vec<Vec<(u32, Letters)>>, accepting: Vec<bool>) -> Dfa {
+        assert_eq!(out.len(), accepting.len(), "edges for every state");
         assert!(!accepting.is_empty(), "a DFA has an initial state");
-        Dfa { atoms, delta, accepting }
+        let n = accepting.len() as u32;
+        let out: Vec<Vec<(u32, Letters)>> = out
+            .into_iter()
+            .map(|edges| {
+                let mut merged: Vec<(u32, Letters)> = Vec::with_capacity(edges.len());
+                for (t, l) in edges {
+                    assert!(t < n, "targets exist");
+                    if l.is_empty() {
+                        continue;
+                    }
+                    match merged.iter_mut().find(|(u, _)| *u == t) {
+                        Some((_, m)) => *m = m.or(&l),
+                        None => merged.push((t, l)),
+                    }
+                }
+                merged.sort_unstable_by_key(|&(t, _)| t);
+                merged
+            })
+            .collect();
+        let dfa = Dfa { atoms, out, accepting };
+        debug_assert!(dfa.check().is_ok(), "{:?}", dfa.check());
+        dfa
+    }
+
+    /// Whether each state's edges are disjoint and complete.
+    fn check(&self) -> std::result::Result<(), String> {
+        for (s, edges) in self.out.iter().enumerate() {
+            let mut seen = Letters::none(self.atoms);
+            for (_, l) in edges {
+                if seen.intersects(l) {
+                    return Err(format!("state {s}: overlapping edges"));
+                }
+                seen = seen.or(l);
+            }
+            if !seen.is_all() {
+                return Err(format!("state {s}: incomplete"));
+            }
+        }
+        Ok(())
     }
 
     /// The number of atoms.
     pub fn atoms(&self) -> usize {
         self.atoms
-    }
-
-    /// The number of letters, 2^atoms.
-    pub fn letters(&self) -> usize {
-        1 << self.atoms
     }
 
     /// The number of states.
@@ -47,9 +89,23 @@ impl Dfa {
         false
     }
 
+    /// The edges leaving `state`: (target, letters), by target.
+    pub fn edges(&self, state: u32) -> &[(u32, Letters)] {
+        &self.out[state as usize]
+    }
+
+    /// The number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.out.iter().map(Vec::len).sum()
+    }
+
     /// The successor of `state` on `letter`.
-    pub fn step(&self, state: u32, letter: u32) -> u32 {
-        self.delta[((state as usize) << self.atoms) + letter as usize]
+    pub fn step(&self, state: u32, letter: u64) -> u32 {
+        self.out[state as usize]
+            .iter()
+            .find(|(_, l)| l.contains(letter))
+            .map(|&(t, _)| t)
+            .expect("complete")
     }
 
     /// Whether `state` is accepting.
@@ -58,98 +114,218 @@ impl Dfa {
     }
 
     /// The state after reading `word` from the initial state.
-    pub fn run(&self, word: impl IntoIterator<Item = u32>) -> u32 {
+    pub fn run(&self, word: impl IntoIterator<Item = u64>) -> u32 {
         word.into_iter().fold(0, |s, l| self.step(s, l))
     }
 
-    /// The minimal DFA of the same language over non-empty words (trajectories are never
-    /// empty): reachable states only, no two equivalent (Moore's partition refinement), numbered
-    /// breadth-first from the initial state, successors taken in the order of the smallest
-    /// letter that leads to them. The initial state accepts nothing by itself: if the input's
-    /// does (it accepts the empty word), a non-accepting copy of it becomes the initial state,
-    /// so that two DFAs with the same non-empty words give the same result.
-    pub fn minimize(&self) -> Dfa {
-        let letters = self.letters();
-        let mut delta_in = self.delta.clone();
-        let mut accepting_in = self.accepting.clone();
-        let start = if accepting_in[0] {
-            let row: Vec<u32> = delta_in[..letters].to_vec();
-            delta_in.extend(row);
-            accepting_in.push(false);
-            self.len()
-        } else {
-            0
-        };
-        let extended = Dfa { atoms: self.atoms, delta: delta_in, accepting: accepting_in };
-        extended.minimize_from(start)
+    /// The same automaton over `atoms` atoms, where atom i of `self` reads atom `map[i]`.
+    pub fn rename(&self, atoms: usize, map: &[usize]) -> Dfa {
+        let out = self
+            .out
+            .iter()
+            .map(|edges| {
+                edges
+                    .iter()
+                    .map(|(t, l)| (*t, l.substitute(atoms, |i| Input::Atom(map[i]))))
+                    .collect()
+            })
+            .collect();
+        Dfa { atoms, out, accepting: self.accepting.clone() }
     }
 
-    fn minimize_from(&self, start: usize) -> Dfa {
-        let n = self.len();
-        let letters = self.letters();
-        let mut class: Vec<u32> = self.accepting.iter().map(|&a| u32::from(a)).collect();
-        let mut count = if class.iter().all(|&c| c == class[0]) { 1 } else { 2 };
-        loop {
-            let mut ids: HashMap<Vec<u32>, u32> = HashMap::new();
-            let mut next = Vec::with_capacity(n);
-            for s in 0..n {
-                let mut signature = Vec::with_capacity(letters + 1);
-                signature.push(class[s]);
-                signature.extend(
-                    self.delta[s * letters..(s + 1) * letters].iter().map(|&t| class[t as usize]),
-                );
-                let fresh = ids.len() as u32;
-                next.push(*ids.entry(signature).or_insert(fresh));
-            }
-            let new_count = ids.len();
-            class = next;
-            if new_count == count {
-                break;
-            }
-            count = new_count;
+    /// The minimal DFA of the same language over non-empty words (trajectories are never
+    /// empty): reachable states only, no two equivalent, numbered breadth-first from the
+    /// initial state, successors taken in the order of the smallest letter that leads to them.
+    /// The initial state accepts nothing by itself: if the input's does (it accepts the empty
+    /// word), a non-accepting copy of it becomes the initial state, so that two DFAs with the
+    /// same non-empty words give the same result.
+    ///
+    /// Equivalent states are found by Hopcroft's partition refinement lifted to symbolic
+    /// edges: a splitter B separates the states of a block by the set of letters that lead
+    /// from each into B, and of the pieces of a split block only all but the largest become
+    /// splitters (the last one's sets follow from the others'), so each state is in a splitter
+    /// O(log n) times: O(m log n) operations on letter sets for m edges.
+    pub fn minimize(&self) -> Dfa {
+        if self.accepting[0] {
+            let mut out = self.out.clone();
+            out.push(self.out[0].clone());
+            let mut accepting = self.accepting.clone();
+            accepting.push(false);
+            let extended = Dfa { atoms: self.atoms, out, accepting };
+            return extended.minimize_from(self.len() as u32);
         }
-        // Breadth-first renumbering of the classes reachable from the initial state.
-        let mut number: HashMap<u32, u32> = HashMap::new();
+        self.minimize_from(0)
+    }
+
+    fn minimize_from(&self, start: u32) -> Dfa {
+        let reachable = self.reachable_from(start);
+        let block_of = self.equivalence(&reachable);
+        let mut member: FxHashMap<u32, u32> = FxHashMap::default();
+        for &s in &reachable {
+            member.entry(block_of[s as usize]).or_insert(s);
+        }
+        // breadth-first numbering of the blocks from the initial state's
+        let mut number: FxHashMap<u32, u32> = FxHashMap::default();
         let mut representative = vec![start];
-        number.insert(class[start], 0);
-        let mut delta = Vec::new();
+        number.insert(block_of[start as usize], 0);
+        let mut out = Vec::new();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
-            for l in 0..letters {
-                let t = self.delta[s * letters + l] as usize;
+            let mut by_block: Vec<(u32, Letters)> = Vec::new();
+            for (t, l) in &self.out[s as usize] {
+                let b = block_of[*t as usize];
+                match by_block.iter_mut().find(|(c, _)| *c == b) {
+                    Some((_, m)) => *m = m.or(l),
+                    None => by_block.push((b, l.clone())),
+                }
+            }
+            let mut keyed: Vec<(u64, u32, Letters)> = by_block
+                .into_iter()
+                .map(|(b, l)| (l.min_letter().expect("edges are not empty"), b, l))
+                .collect();
+            keyed.sort_unstable_by_key(|&(m, _, _)| m);
+            let mut edges = Vec::with_capacity(keyed.len());
+            for (_, b, l) in keyed {
                 let fresh = number.len() as u32;
-                let id = *number.entry(class[t]).or_insert_with(|| {
-                    representative.push(t);
+                let id = *number.entry(b).or_insert_with(|| {
+                    representative.push(member[&b]);
                     fresh
                 });
-                delta.push(id);
+                edges.push((id, l));
+            }
+            edges.sort_unstable_by_key(|&(t, _)| t);
+            out.push(edges);
+            i += 1;
+        }
+        let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
+        Dfa { atoms: self.atoms, out, accepting }
+    }
+
+    /// The states reachable from `start`, in breadth-first order.
+    fn reachable_from(&self, start: u32) -> Vec<u32> {
+        let mut seen = vec![false; self.len()];
+        seen[start as usize] = true;
+        let mut order = vec![start];
+        let mut i = 0;
+        while i < order.len() {
+            for &(t, _) in &self.out[order[i] as usize] {
+                if !seen[t as usize] {
+                    seen[t as usize] = true;
+                    order.push(t);
+                }
             }
             i += 1;
         }
-        let accepting = representative.iter().map(|&s| self.accepting[s]).collect();
-        Dfa { atoms: self.atoms, delta, accepting }
+        order
     }
 
-    /// Whether some two states accept the same language (a minimal DFA has none).
-    pub fn has_equivalent_states(&self) -> bool {
-        self.minimize().len() < self.reachable_count()
-    }
-
-    fn reachable_count(&self) -> usize {
-        let mut seen = vec![false; self.len()];
-        let mut stack = vec![0u32];
-        seen[0] = true;
-        while let Some(s) = stack.pop() {
-            for l in 0..self.letters() as u32 {
-                let t = self.step(s, l);
-                if !seen[t as usize] {
-                    seen[t as usize] = true;
-                    stack.push(t);
+    /// The block of each state (`u32::MAX` for the unreachable) under language equivalence,
+    /// among the `reachable` states.
+    fn equivalence(&self, reachable: &[u32]) -> Vec<u32> {
+        let n = self.len();
+        let mut block_of = vec![u32::MAX; n];
+        let mut blocks: Vec<Vec<u32>> = Vec::new();
+        let mut position = vec![0usize; n];
+        for accepting in [false, true] {
+            let members: Vec<u32> = reachable
+                .iter()
+                .copied()
+                .filter(|&s| self.accepting[s as usize] == accepting)
+                .collect();
+            if members.is_empty() {
+                continue;
+            }
+            let b = blocks.len() as u32;
+            for (k, &s) in members.iter().enumerate() {
+                block_of[s as usize] = b;
+                position[s as usize] = k;
+            }
+            blocks.push(members);
+        }
+        let mut incoming: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
+        for &s in reachable {
+            for (e, (t, _)) in self.out[s as usize].iter().enumerate() {
+                incoming[*t as usize].push((s, e as u32));
+            }
+        }
+        let mut in_work = vec![true; blocks.len()];
+        let mut work: VecDeque<u32> = (0..blocks.len() as u32).collect();
+        while let Some(splitter) = work.pop_front() {
+            in_work[splitter as usize] = false;
+            // the letters leading from each predecessor into the splitter
+            let mut into: FxHashMap<u32, Letters> = FxHashMap::default();
+            for &t in &blocks[splitter as usize] {
+                for &(s, e) in &incoming[t as usize] {
+                    let l = &self.out[s as usize][e as usize].1;
+                    into.entry(s).and_modify(|m| *m = m.or(l)).or_insert_with(|| l.clone());
+                }
+            }
+            // group the predecessors by block, then by their letters
+            let mut touched: FxHashMap<u32, FxHashMap<Letters, Vec<u32>>> = FxHashMap::default();
+            let mut sources: Vec<u32> = into.keys().copied().collect();
+            sources.sort_unstable();
+            for s in sources {
+                let l = into.remove(&s).expect("a key");
+                touched.entry(block_of[s as usize]).or_default().entry(l).or_default().push(s);
+            }
+            let mut touched: Vec<(u32, FxHashMap<Letters, Vec<u32>>)> =
+                touched.into_iter().collect();
+            touched.sort_unstable_by_key(|(b, _)| *b);
+            for (b, groups) in touched {
+                let size = blocks[b as usize].len();
+                let mut groups: Vec<Vec<u32>> = groups.into_values().collect();
+                if groups.len() == 1 && groups[0].len() == size {
+                    continue; // every state of the block has the same letters into the splitter
+                }
+                groups.sort_unstable_by_key(|g| g[0]);
+                // the states that stay in b: the rest, or else the first group
+                let stays_rest = groups.iter().map(Vec::len).sum::<usize>() < size;
+                let moving = if stays_rest { &groups[..] } else { &groups[1..] };
+                let mut pieces = vec![b];
+                for g in moving {
+                    let nb = blocks.len() as u32;
+                    for &s in g {
+                        let members = &mut blocks[b as usize];
+                        let k = position[s as usize];
+                        members.swap_remove(k);
+                        if k < members.len() {
+                            position[members[k] as usize] = k;
+                        }
+                    }
+                    for (k, &s) in g.iter().enumerate() {
+                        block_of[s as usize] = nb;
+                        position[s as usize] = k;
+                    }
+                    blocks.push(g.clone());
+                    in_work.push(false);
+                    pieces.push(nb);
+                }
+                if in_work[b as usize] {
+                    for &p in &pieces[1..] {
+                        in_work[p as usize] = true;
+                        work.push_back(p);
+                    }
+                } else {
+                    let largest = *pieces
+                        .iter()
+                        .max_by_key(|&&p| (blocks[p as usize].len(), std::cmp::Reverse(p)))
+                        .expect("pieces");
+                    for &p in &pieces {
+                        if p != largest {
+                            in_work[p as usize] = true;
+                            work.push_back(p);
+                        }
+                    }
                 }
             }
         }
-        seen.iter().filter(|&&s| s).count()
+        block_of
+    }
+
+    /// Whether some two reachable states accept the same language (a minimal DFA has none).
+    pub fn has_equivalent_states(&self) -> bool {
+        self.minimize().len() < self.reachable_from(0).len()
     }
 }
 
@@ -171,69 +347,121 @@ pub struct Component<'a> {
     pub inputs: Vec<Wire>,
 }
 
+/// The successors of a tuple of component states in a composition: the letters over `atoms`
+/// atoms that lead to each tuple of next states (non-empty, disjoint, covering every letter).
+pub struct Successors<'a> {
+    components: &'a [Component<'a>],
+    atoms: usize,
+    /// (component, state, acceptance flags of the wires it reads) → its edges over the
+    /// composite's atoms.
+    renamed: FxHashMap<(usize, u32, u64), Vec<(u32, Letters)>>,
+}
+
+impl<'a> Successors<'a> {
+    /// The successor function of `components` over letters of `atoms` atoms.
+    pub fn new(components: &'a [Component<'a>], atoms: usize) -> Successors<'a> {
+        for (i, c) in components.iter().enumerate() {
+            assert_eq!(c.inputs.len(), c.dfa.atoms(), "one wire per atom");
+            assert!(c.inputs.iter().all(|w| match *w {
+                Wire::Letter(b) => b < atoms,
+                Wire::Accepting(j) => j < i,
+            }));
+        }
+        Successors { components, atoms, renamed: FxHashMap::default() }
+    }
+
+    /// The classes of letters leaving `states`, each with the next states.
+    pub fn of(&mut self, states: &[u32]) -> Vec<(Letters, Vec<u32>)> {
+        let mut classes: Vec<(Letters, Vec<u32>)> = vec![(Letters::all(self.atoms), Vec::new())];
+        for (i, c) in self.components.iter().enumerate() {
+            let mut next: Vec<(Letters, Vec<u32>)> = Vec::new();
+            let mut index: FxHashMap<Vec<u32>, usize> = FxHashMap::default();
+            for (letters, tuple) in &classes {
+                let flags = c.inputs.iter().enumerate().fold(0u64, |m, (bit, w)| match *w {
+                    Wire::Accepting(j) if self.components[j].dfa.is_accepting(tuple[j]) => {
+                        m | 1 << bit
+                    }
+                    _ => m,
+                });
+                let atoms = self.atoms;
+                let edges = self.renamed.entry((i, states[i], flags)).or_insert_with(|| {
+                    c.dfa
+                        .edges(states[i])
+                        .iter()
+                        .map(|(t, l)| {
+                            let l = l.substitute(atoms, |bit| match c.inputs[bit] {
+                                Wire::Letter(b) => Input::Atom(b),
+                                Wire::Accepting(_) => Input::Const(flags >> bit & 1 == 1),
+                            });
+                            (*t, l)
+                        })
+                        .filter(|(_, l)| !l.is_empty())
+                        .collect()
+                });
+                for (t, l) in edges.iter() {
+                    let both = letters.and(l);
+                    if both.is_empty() {
+                        continue;
+                    }
+                    let mut key = tuple.clone();
+                    key.push(*t);
+                    match index.get(&key) {
+                        Some(&k) => next[k].0 = next[k].0.or(&both),
+                        None => {
+                            index.insert(key.clone(), next.len());
+                            next.push((both, key));
+                        }
+                    }
+                }
+            }
+            classes = next;
+        }
+        classes
+    }
+}
+
 /// The synchronous composition of `components` over letters of `atoms` atoms: on each letter,
 /// every component moves in order (so a component can read the acceptance of earlier ones
 /// after their move); a composite state accepts when `accept` says so of the components'
-/// acceptance flags. Only reachable composite states are built; more than `max_states` is an
-/// error. The result is not minimised.
+/// acceptance flags. Only reachable composite states are built, within `limits`. The result is
+/// not minimised.
 pub fn compose(
     components: &[Component<'_>],
     atoms: usize,
     accept: impl Fn(&[bool]) -> bool,
-    max_states: usize,
+    limits: &Limits,
 ) -> Result<Dfa> {
-    for (i, c) in components.iter().enumerate() {
-        assert_eq!(c.inputs.len(), c.dfa.atoms(), "one wire per atom");
-        assert!(c.inputs.iter().all(|w| match *w {
-            Wire::Letter(b) => b < atoms,
-            Wire::Accepting(j) => j < i,
-        }));
-    }
-    let letters = 1u32 << atoms;
-    let mut ids: HashMap<Vec<u32>, u32> = HashMap::new();
+    let mut successors = Successors::new(components, atoms);
+    let mut ids: FxHashMap<Vec<u32>, u32> = FxHashMap::default();
     let mut states: Vec<Vec<u32>> = vec![vec![0; components.len()]];
     ids.insert(states[0].clone(), 0);
-    let mut delta = Vec::new();
+    let mut out = Vec::new();
     let mut accepting = Vec::new();
     let mut i = 0;
     while i < states.len() {
+        limits.check(states.len(), states.len() - i)?;
         let current = states[i].clone();
         let flags: Vec<bool> =
             components.iter().zip(&current).map(|(c, &s)| c.dfa.is_accepting(s)).collect();
         accepting.push(accept(&flags));
-        for letter in 0..letters {
-            let mut next = Vec::with_capacity(components.len());
-            let mut next_flags = Vec::with_capacity(components.len());
-            for (c, &s) in components.iter().zip(&current) {
-                let mut l = 0u32;
-                for (bit, wire) in c.inputs.iter().enumerate() {
-                    let on = match *wire {
-                        Wire::Letter(b) => letter >> b & 1 == 1,
-                        Wire::Accepting(j) => next_flags[j],
-                    };
-                    l |= u32::from(on) << bit;
-                }
-                let t = c.dfa.step(s, l);
-                next.push(t);
-                next_flags.push(c.dfa.is_accepting(t));
-            }
-            let fresh = ids.len() as u32;
+        let mut edges = Vec::new();
+        for (letters, next) in successors.of(&current) {
             let id = match ids.get(&next) {
                 Some(&id) => id,
                 None => {
-                    if ids.len() >= max_states {
-                        return Err(too_many_states(max_states));
-                    }
+                    let fresh = states.len() as u32;
+                    limits.check_states(states.len() + 1)?;
                     ids.insert(next.clone(), fresh);
                     states.push(next);
                     fresh
                 }
             };
-            delta.push(id);
+            edges.push((id, letters));
         }
+        out.push(edges);
         i += 1;
     }
-    Ok(Dfa::new(atoms, delta, accepting))
+    Ok(Dfa::new(atoms, out, accepting))
 }
 
 /// The error for a construction that passes `limit` states.
@@ -242,43 +470,28 @@ pub fn too_many_states(limit: usize) -> Error {
         .with_help("raise the bound with --max-states N, or split the task into smaller tasks")
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn minimize_merges_equivalent_states_and_numbers_breadth_first() {
-        // one atom; states 1 and 2 both accept everything from there on
-        let dfa = Dfa::new(1, vec![0, 1, 2, 2, 1, 1], vec![false, true, true]);
-        let min = dfa.minimize();
-        assert_eq!(min, Dfa::new(1, vec![0, 1, 1, 1], vec![false, true]));
-        assert!(dfa.has_equivalent_states());
-        assert!(!min.has_equivalent_states());
-    }
-}
-
-/// A nondeterministic automaton over explicit letters: what imports (HOA, Lomap) read before
+/// A nondeterministic automaton with symbolic edges: what imports (HOA, Lomap) read before
 /// determinisation. Missing transitions reject.
 #[derive(Clone, Debug, Default)]
 pub struct Nfa {
-    /// The number of atoms (letters are 2^atoms valuations).
+    /// The number of atoms.
     pub atoms: usize,
     /// Accepting flags, one per state.
     pub accepting: Vec<bool>,
     /// Initial states.
     pub initial: Vec<u32>,
-    /// Transitions: (source, letter set as `letters[l]`, target).
-    pub edges: Vec<(u32, Vec<bool>, u32)>,
+    /// Transitions: (source, letters, target).
+    pub edges: Vec<(u32, Letters, u32)>,
 }
 
 impl Nfa {
     /// The equivalent complete DFA by subset construction (the empty set is the rejecting
-    /// sink), not minimised. More than `max_states` subsets is an error.
-    pub fn determinize(&self, max_states: usize) -> Result<Dfa> {
-        let letters = 1usize << self.atoms;
-        let mut out: Vec<Vec<(u32, usize)>> = vec![Vec::new(); self.accepting.len()];
+    /// sink), not minimised, within `limits`. The letters leaving a subset are split into the
+    /// classes that lead to the same subset, so nothing is enumerated.
+    pub fn determinize(&self, limits: &Limits) -> Result<Dfa> {
+        let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); self.accepting.len()];
         for (i, (from, _, _)) in self.edges.iter().enumerate() {
-            out[*from as usize].push((*from, i));
+            out_of[*from as usize].push(i);
         }
         let start: Vec<u32> = {
             let mut s = self.initial.clone();
@@ -286,40 +499,119 @@ impl Nfa {
             s.dedup();
             s
         };
-        let mut ids: HashMap<Vec<u32>, u32> = HashMap::new();
+        let mut ids: FxHashMap<Vec<u32>, u32> = FxHashMap::default();
         let mut sets = vec![start.clone()];
         ids.insert(start, 0);
-        let mut delta = Vec::new();
+        let mut out = Vec::new();
         let mut i = 0;
         while i < sets.len() {
+            limits.check(sets.len(), sets.len() - i)?;
             let set = sets[i].clone();
-            for l in 0..letters {
-                let mut next: Vec<u32> = set
-                    .iter()
-                    .flat_map(|&q| out[q as usize].iter())
-                    .filter(|(_, e)| self.edges[*e].1[l])
-                    .map(|(_, e)| self.edges[*e].2)
-                    .collect();
-                next.sort_unstable();
-                next.dedup();
-                let id = match ids.get(&next) {
+            let mut classes: Vec<(Letters, Vec<u32>)> =
+                vec![(Letters::all(self.atoms), Vec::new())];
+            for &q in &set {
+                for &e in &out_of[q as usize] {
+                    let (_, g, t) = &self.edges[e];
+                    let mut next: Vec<(Letters, Vec<u32>)> = Vec::with_capacity(classes.len() * 2);
+                    for (l, targets) in classes {
+                        let inside = l.and(g);
+                        if inside.is_empty() {
+                            next.push((l, targets));
+                            continue;
+                        }
+                        let outside = l.minus(g);
+                        let mut with = targets.clone();
+                        if let Err(k) = with.binary_search(t) {
+                            with.insert(k, *t);
+                        }
+                        next.push((inside, with));
+                        if !outside.is_empty() {
+                            next.push((outside, targets));
+                        }
+                    }
+                    classes = merge_classes(next);
+                }
+            }
+            let mut edges = Vec::with_capacity(classes.len());
+            for (l, target) in classes {
+                let id = match ids.get(&target) {
                     Some(&id) => id,
                     None => {
-                        if sets.len() >= max_states {
-                            return Err(too_many_states(max_states));
-                        }
+                        limits.check_states(sets.len() + 1)?;
                         let id = sets.len() as u32;
-                        ids.insert(next.clone(), id);
-                        sets.push(next);
+                        ids.insert(target.clone(), id);
+                        sets.push(target);
                         id
                     }
                 };
-                delta.push(id);
+                edges.push((id, l));
             }
+            out.push(edges);
             i += 1;
         }
         let accepting =
             sets.iter().map(|s| s.iter().any(|&q| self.accepting[q as usize])).collect();
-        Ok(Dfa::new(self.atoms, delta, accepting))
+        Ok(Dfa::new(self.atoms, out, accepting))
+    }
+}
+
+/// Classes with the same key merged (their letters joined), in order of first appearance.
+fn merge_classes<K: Eq + std::hash::Hash + Clone>(classes: Vec<(Letters, K)>) -> Vec<(Letters, K)> {
+    let mut index: FxHashMap<K, usize> = FxHashMap::default();
+    let mut out: Vec<(Letters, K)> = Vec::with_capacity(classes.len());
+    for (l, k) in classes {
+        match index.get(&k) {
+            Some(&i) => out[i].0 = out[i].0.or(&l),
+            None => {
+                index.insert(k.clone(), out.len());
+                out.push((l, k));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(atoms: usize, delta: &[u32], accepting: Vec<bool>) -> Dfa {
+        let letters = 1usize << atoms;
+        let out = (0..accepting.len())
+            .map(|s| {
+                (0..letters)
+                    .map(|l| {
+                        (delta[s * letters + l], Letters::cube(atoms, (1 << atoms) - 1, l as u64))
+                    })
+                    .collect()
+            })
+            .collect();
+        Dfa::new(atoms, out, accepting)
+    }
+
+    #[test]
+    fn minimize_merges_equivalent_states_and_numbers_breadth_first() {
+        // one atom; states 1 and 2 both accept everything from there on
+        let dfa = table(1, &[0, 1, 2, 2, 1, 1], vec![false, true, true]);
+        let min = dfa.minimize();
+        assert_eq!(min, table(1, &[0, 1, 1, 1], vec![false, true]));
+        assert!(dfa.has_equivalent_states());
+        assert!(!min.has_equivalent_states());
+    }
+
+    #[test]
+    fn a_long_chain_minimises_to_two_states() {
+        // states 0..n-1 all move on to the next; the last accepts and loops: the language
+        // is "at least n letters", so nothing merges, then with every state accepting it does
+        let n = 2000;
+        let all = Letters::all(1);
+        let out: Vec<Vec<(u32, Letters)>> =
+            (0..n).map(|s| vec![((s + 1).min(n - 1), all.clone())]).collect();
+        let mut accepting = vec![false; n as usize];
+        accepting[n as usize - 1] = true;
+        assert_eq!(Dfa::new(1, out.clone(), accepting).minimize().len(), n as usize);
+        let mut accepting = vec![true; n as usize];
+        accepting[0] = false;
+        assert_eq!(Dfa::new(1, out, accepting).minimize().len(), 2);
     }
 }

@@ -2,24 +2,35 @@
 //!
 //! A letter is a valuation of the atoms, bit i standing for atom i. A [`Cube`] is a conjunction
 //! of literals; a [`Guard`] is a disjunction of cubes built from the set of letters it must
-//! accept by Quine–McCluskey (all prime implicants), then a cover: essential primes first, then
-//! the prime that covers most uncovered letters (ties: fewer literals, then cube order), then
-//! every cube that the others already cover is dropped. So no cube can be dropped or widened,
-//! and the same letter set always gives the same guard.
+//! accept (a [`Letters`] diagram): all prime implicants, computed on the diagram (Coudert and
+//! Madre's recursion: a prime either avoids the top variable, and is then a prime of the
+//! conjunction of both cofactors, or is a prime of one cofactor that the other does not
+//! contain), then a cover: essential primes first (in the order of the smallest letter each
+//! alone covers), then the prime that covers most uncovered letters (ties: fewer literals, then
+//! cube order), then every cube that the others already cover is dropped. So no cube can be
+//! dropped or widened, and the same letter set always gives the same guard. Letter counts are
+//! taken on the diagram, so nothing is enumerated. A function with more than [`MAX_PRIMES`]
+//! primes gets Minato and Morreale's irredundant cover instead, each cube widened to a prime.
 
-use std::collections::HashSet;
+use std::collections::HashMap;
+
+use super::letters::{sub_diagram, Letters};
+
+/// The most prime implicants enumerated for one guard before the cover falls back to
+/// Minato–Morreale's irredundant sum of products.
+pub const MAX_PRIMES: usize = 4096;
 
 /// A conjunction of literals: atom i appears iff bit i of `care` is set, positively iff bit i
 /// of `value` is set too.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Cube {
-    care: u32,
-    value: u32,
+    care: u64,
+    value: u64,
 }
 
 impl Cube {
     /// The cube with the given care mask and values (bits outside `care` are ignored).
-    pub fn new(care: u32, value: u32) -> Cube {
+    pub fn new(care: u64, value: u64) -> Cube {
         Cube { care, value: value & care }
     }
 
@@ -29,17 +40,17 @@ impl Cube {
     }
 
     /// Which atoms appear.
-    pub fn care(self) -> u32 {
+    pub fn care(self) -> u64 {
         self.care
     }
 
     /// The polarity of the atoms that appear.
-    pub fn value(self) -> u32 {
+    pub fn value(self) -> u64 {
         self.value
     }
 
     /// Whether the letter satisfies the cube.
-    pub fn covers(self, letter: u32) -> bool {
+    pub fn covers(self, letter: u64) -> bool {
         letter & self.care == self.value
     }
 
@@ -75,7 +86,7 @@ impl Cube {
     pub fn from_pattern(pattern: &str) -> Option<Cube> {
         let mut cube = Cube::top();
         for (i, c) in pattern.chars().enumerate() {
-            if i >= 32 {
+            if i >= 64 {
                 return None;
             }
             match c {
@@ -86,6 +97,11 @@ impl Cube {
             }
         }
         Some(cube)
+    }
+
+    /// The cube's letters over `atoms` atoms.
+    pub fn letters(self, atoms: usize) -> Letters {
+        Letters::cube(atoms, self.care, self.value)
     }
 
     /// The order cubes print in: by their literals, atom by atom, positive before negative.
@@ -106,20 +122,27 @@ impl Guard {
         Guard { cubes }
     }
 
-    /// The irredundant sum of prime implicants of the letters where `accepts[letter]` holds
-    /// (`accepts.len()` is 2^atoms).
-    pub fn from_letters(accepts: &[bool]) -> Guard {
-        let letters: Vec<u32> =
-            (0..accepts.len() as u32).filter(|&l| accepts[l as usize]).collect();
+    /// The irredundant sum of prime implicants of `letters` (see the module documentation).
+    pub fn from_letters(letters: &Letters) -> Guard {
         if letters.is_empty() {
             return Guard { cubes: Vec::new() };
         }
-        let atoms = accepts.len().trailing_zeros();
-        let full = if atoms == 32 { u32::MAX } else { (1u32 << atoms) - 1 };
-        let primes = prime_implicants(&letters, full);
-        let mut cubes = cover(&letters, &primes);
+        let mut memo = HashMap::new();
+        let mut cubes = match primes(letters, &mut memo) {
+            Some(primes) => {
+                let mut primes = primes.to_vec();
+                primes.sort_by_cached_key(|c| c.sort_key());
+                cover(letters, &primes)
+            }
+            None => irredundant_primes(letters),
+        };
         cubes.sort_by_cached_key(|c| c.sort_key());
         Guard { cubes }
+    }
+
+    /// The letters over `atoms` atoms that satisfy the guard.
+    pub fn letters(&self, atoms: usize) -> Letters {
+        self.cubes.iter().fold(Letters::none(atoms), |acc, c| acc.or(&c.letters(atoms)))
     }
 
     /// The cubes, in print order.
@@ -133,7 +156,7 @@ impl Guard {
     }
 
     /// Whether the letter satisfies the guard.
-    pub fn covers(&self, letter: u32) -> bool {
+    pub fn covers(&self, letter: u64) -> bool {
         self.cubes.iter().any(|c| c.covers(letter))
     }
 
@@ -225,82 +248,173 @@ impl GuardSyntax {
     };
 }
 
-/// All prime implicants of the function true exactly on `letters`, by iterated merging of
-/// cubes that differ in one literal.
-fn prime_implicants(letters: &[u32], full: u32) -> Vec<Cube> {
-    let mut level: Vec<Cube> = letters.iter().map(|&l| Cube::new(full, l)).collect();
-    let mut primes = Vec::new();
-    while !level.is_empty() {
-        let present: HashSet<Cube> = level.iter().copied().collect();
-        let mut merged = HashSet::new();
-        let mut next = Vec::new();
-        let mut seen = HashSet::new();
-        for &c in &level {
-            for (i, _) in c.literals() {
-                let partner = Cube::new(c.care, c.value ^ 1 << i);
-                if present.contains(&partner) {
-                    merged.insert(c);
-                    merged.insert(partner);
-                    let wider = Cube::new(c.care & !(1 << i), c.value);
-                    if seen.insert(wider) {
-                        next.push(wider);
-                    }
-                }
-            }
-        }
-        primes.extend(level.iter().copied().filter(|c| !merged.contains(c)));
-        level = next;
-    }
-    primes.sort_by_cached_key(|c| c.sort_key());
-    primes
+/// The top variable of a non-constant set and its two cofactors.
+fn split(f: &Letters) -> (usize, Letters, Letters) {
+    let bdd = f.bdd();
+    let root = bdd.root_pointer();
+    let n = bdd.num_vars();
+    let lo = Letters::from_bdd(sub_diagram(bdd, bdd.low_link_of(root), n));
+    let hi = Letters::from_bdd(sub_diagram(bdd, bdd.high_link_of(root), n));
+    (bdd.var_of(root).to_index(), lo, hi)
 }
 
-/// An irredundant cover of `letters` by `primes` (see the module documentation).
-fn cover(letters: &[u32], primes: &[Cube]) -> Vec<Cube> {
-    let mut chosen: Vec<usize> = Vec::new();
-    let mut covered = vec![false; letters.len()];
-    for &l in letters {
-        let mut covering = primes.iter().enumerate().filter(|(_, p)| p.covers(l));
-        let (first, _) = covering.next().expect("every letter has a prime");
-        if covering.next().is_none() && !chosen.contains(&first) {
-            chosen.push(first);
+/// The cofactors of `f` on variable `x` (both `f` when `f` does not branch on `x` at its root,
+/// which is the case whenever `x` is above its root).
+fn cofactors(f: &Letters, x: usize) -> (Letters, Letters) {
+    match top(f) {
+        Some(v) if v == x => {
+            let (_, lo, hi) = split(f);
+            (lo, hi)
         }
+        _ => (f.clone(), f.clone()),
     }
-    let mark = |chosen: &[usize], covered: &mut [bool]| {
-        for (k, &l) in letters.iter().enumerate() {
-            covered[k] = chosen.iter().any(|&p| primes[p].covers(l));
+}
+
+fn top(f: &Letters) -> Option<usize> {
+    let bdd = f.bdd();
+    let root = bdd.root_pointer();
+    (!root.is_terminal()).then(|| bdd.var_of(root).to_index())
+}
+
+type Primes = std::rc::Rc<Vec<Cube>>;
+
+/// All prime implicants of `f`, or `None` past [`MAX_PRIMES`].
+fn primes(f: &Letters, memo: &mut HashMap<Letters, Option<Primes>>) -> Option<Primes> {
+    if f.is_empty() {
+        return Some(Primes::default());
+    }
+    if f.is_all() {
+        return Some(Primes::new(vec![Cube::top()]));
+    }
+    if let Some(p) = memo.get(f) {
+        return p.clone();
+    }
+    let (x, f0, f1) = split(f);
+    let result = (|| {
+        let both = primes(&f0.and(&f1), memo)?;
+        let mut out: Vec<Cube> = both.to_vec();
+        for (cofactor, other, value) in [(&f0, &f1, 0u64), (&f1, &f0, 1u64)] {
+            for p in primes(cofactor, memo)?.iter() {
+                if !other.contains_cube(p.care, p.value) {
+                    out.push(Cube::new(p.care | 1 << x, p.value | value << x));
+                }
+            }
+            if out.len() > MAX_PRIMES {
+                return None;
+            }
         }
-    };
-    mark(&chosen, &mut covered);
-    while covered.iter().any(|c| !c) {
-        let gain =
-            |p: &Cube| letters.iter().zip(&covered).filter(|(&l, &c)| !c && p.covers(l)).count();
+        Some(Primes::new(out))
+    })();
+    memo.insert(f.clone(), result.clone());
+    result
+}
+
+/// The unions of all but one of `sets`, for each one.
+fn unions_of_others(sets: &[Letters], atoms: usize) -> Vec<Letters> {
+    let mut before = vec![Letters::none(atoms)];
+    for s in sets {
+        let last = before.last().expect("starts with one").or(s);
+        before.push(last);
+    }
+    let mut after = Letters::none(atoms);
+    let mut out = vec![Letters::none(atoms); sets.len()];
+    for i in (0..sets.len()).rev() {
+        out[i] = before[i].or(&after);
+        after = after.or(&sets[i]);
+    }
+    out
+}
+
+/// An irredundant cover of `f` by `primes` (see the module documentation).
+fn cover(f: &Letters, primes: &[Cube]) -> Vec<Cube> {
+    let atoms = f.atoms();
+    let sets: Vec<Letters> = primes.iter().map(|p| p.letters(atoms)).collect();
+    let others = unions_of_others(&sets, atoms);
+    let mut essential: Vec<(u64, usize)> = (0..primes.len())
+        .filter_map(|i| sets[i].minus(&others[i]).min_letter().map(|l| (l, i)))
+        .collect();
+    essential.sort_unstable();
+    let mut chosen: Vec<usize> = essential.into_iter().map(|(_, i)| i).collect();
+    let mut covered = chosen.iter().fold(Letters::none(atoms), |acc, &i| acc.or(&sets[i]));
+    while !f.is_subset(&covered) {
         let best = (0..primes.len())
             .filter(|i| !chosen.contains(i))
-            .max_by(|&a, &b| {
-                let (pa, pb) = (&primes[a], &primes[b]);
-                gain(pa)
-                    .cmp(&gain(pb))
-                    .then(pb.care.count_ones().cmp(&pa.care.count_ones()))
+            .map(|i| (sets[i].minus(&covered).count(), i))
+            .max_by(|&(ga, a), &(gb, b)| {
+                ga.cmp(&gb)
+                    .then(primes[b].care.count_ones().cmp(&primes[a].care.count_ones()))
                     .then(b.cmp(&a))
             })
-            .expect("primes cover every letter");
+            .expect("primes cover every letter")
+            .1;
+        covered = covered.or(&sets[best]);
         chosen.push(best);
-        mark(&chosen, &mut covered);
     }
-    let mut i = chosen.len();
+    drop_redundant(chosen.into_iter().map(|i| primes[i]).collect(), atoms)
+}
+
+/// Drops, from the last to the first, every cube that the others cover.
+fn drop_redundant(mut cubes: Vec<Cube>, atoms: usize) -> Vec<Cube> {
+    let mut i = cubes.len();
     while i > 0 {
         i -= 1;
-        let others: Vec<usize> =
-            chosen.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &p)| p).collect();
-        if letters
+        let others = cubes
             .iter()
-            .all(|&l| !primes[chosen[i]].covers(l) || others.iter().any(|&p| primes[p].covers(l)))
-        {
-            chosen.remove(i);
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .fold(Letters::none(atoms), |acc, (_, c)| acc.or(&c.letters(atoms)));
+        if others.contains_cube(cubes[i].care, cubes[i].value) {
+            cubes.remove(i);
         }
     }
-    chosen.into_iter().map(|p| primes[p]).collect()
+    cubes
+}
+
+/// Minato and Morreale's irredundant sum of products of `f`, each cube widened to a prime.
+fn irredundant_primes(f: &Letters) -> Vec<Cube> {
+    let atoms = f.atoms();
+    let (cubes, _) = isop(f, f);
+    let primes = cubes
+        .into_iter()
+        .map(|mut c| {
+            for (i, _) in c.literals() {
+                let wider = Cube::new(c.care & !(1 << i), c.value);
+                if f.contains_cube(wider.care, wider.value) {
+                    c = wider;
+                }
+            }
+            c
+        })
+        .collect();
+    drop_redundant(primes, atoms)
+}
+
+/// An irredundant sum of products between `lower` and `upper`, and the function it computes.
+fn isop(lower: &Letters, upper: &Letters) -> (Vec<Cube>, Letters) {
+    let atoms = lower.atoms();
+    if lower.is_empty() {
+        return (Vec::new(), Letters::none(atoms));
+    }
+    if upper.is_all() {
+        return (vec![Cube::top()], Letters::all(atoms));
+    }
+    let x = match (top(lower), top(upper)) {
+        (Some(a), Some(b)) => a.min(b),
+        (a, b) => a.or(b).expect("not both constant"),
+    };
+    let (l0, l1) = cofactors(lower, x);
+    let (u0, u1) = cofactors(upper, x);
+    let (c0, f0) = isop(&l0.minus(&u1), &u0);
+    let (c1, f1) = isop(&l1.minus(&u0), &u1);
+    let rest = l0.minus(&f0).or(&l1.minus(&f1));
+    let (cs, fs) = isop(&rest, &u0.and(&u1));
+    let xl = Letters::literal(atoms, x, true);
+    let computed = xl.not().and(&f0).or(&xl.and(&f1)).or(&fs);
+    let mut cubes: Vec<Cube> =
+        c0.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value)).collect();
+    cubes.extend(c1.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value | 1 << x)));
+    cubes.extend(cs);
+    (cubes, computed)
 }
 
 #[cfg(test)]
@@ -311,8 +425,8 @@ mod tests {
         ["A", "B", "C", "D"].iter().map(|s| s.to_string()).collect()
     }
 
-    fn guard(atoms: u32, f: impl Fn(u32) -> bool) -> Guard {
-        Guard::from_letters(&(0..1u32 << atoms).map(f).collect::<Vec<_>>())
+    fn guard(atoms: usize, f: impl Fn(u64) -> bool) -> Guard {
+        Guard::from_letters(&Letters::from_fn(atoms, f))
     }
 
     #[test]
@@ -334,8 +448,8 @@ mod tests {
         // every function of 3 atoms
         for f in 0u32..256 {
             let accepts: Vec<bool> = (0..8).map(|l| f >> l & 1 == 1).collect();
-            let g = Guard::from_letters(&accepts);
-            for l in 0..8u32 {
+            let g = guard(3, |l| accepts[l as usize]);
+            for l in 0..8u64 {
                 assert_eq!(g.covers(l), accepts[l as usize], "function {f:08b}, letter {l}");
             }
             for (i, c) in g.cubes().iter().enumerate() {

@@ -8,13 +8,17 @@
 
 mod dfa;
 mod guard;
+mod letters;
+mod limits;
 mod run;
 mod translate;
 
-pub use dfa::{compose, too_many_states, Component, Dfa, Nfa, Wire};
-pub use guard::{Cube, Guard, GuardSyntax};
+pub use dfa::{compose, too_many_states, Component, Dfa, Nfa, Successors, Wire};
+pub use guard::{Cube, Guard, GuardSyntax, MAX_PRIMES};
+pub use letters::{Input, Letters};
+pub use limits::{set_deadline, Limits};
 pub use run::{omega_difference, shortest_difference, task_order, Alphabet, Lasso, Monitor};
-pub use translate::{progress, translate};
+pub use translate::translate;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, PredId, Spec, TaskId};
@@ -22,8 +26,9 @@ use crate::logic::{Atom, PredId, Spec, TaskId};
 /// The default bound on automaton states (`--max-states`).
 pub const DEFAULT_MAX_STATES: usize = 100_000;
 
-/// The most atoms one automaton may read (letters are enumerated: 2^atoms per state).
-pub const MAX_ATOMS: usize = 12;
+/// The most atoms one automaton may read: a letter is a 64-bit word, one bit per atom. Letter
+/// sets are symbolic, so nothing else grows with the number of atoms.
+pub const MAX_ATOMS: usize = 64;
 
 /// An edge of an [`Automaton`]: all letters that lead from `from` to `to`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -56,26 +61,45 @@ pub struct Automaton {
     dfa: Dfa,
     edges: Vec<Edge>,
     trap: Option<u32>,
+    /// Each state's cubes as (care, value, target), the guards' cubes in edge order: the
+    /// first that a letter satisfies gives its successor (the guards are disjoint).
+    cubes: Vec<(u64, u64, u32)>,
+    /// Where each state's cubes start in `cubes` (one more entry than states).
+    first_cube: Vec<u32>,
 }
 
 impl Automaton {
     /// The automaton of a DFA, minimised and canonically numbered first.
     pub fn new(dfa: &Dfa) -> Automaton {
         let dfa = dfa.minimize();
-        let letters = dfa.letters();
-        let mut edges = Vec::new();
+        let mut edges = Vec::with_capacity(dfa.edge_count());
         for s in 0..dfa.len() as u32 {
-            let mut targets: Vec<u32> = (0..letters as u32).map(|l| dfa.step(s, l)).collect();
-            targets.sort_unstable();
-            targets.dedup();
-            for to in targets {
-                let accepts: Vec<bool> =
-                    (0..letters as u32).map(|l| dfa.step(s, l) == to).collect();
-                edges.push(Edge { from: s, to, guard: Guard::from_letters(&accepts) });
+            for (to, letters) in dfa.edges(s) {
+                edges.push(Edge { from: s, to: *to, guard: Guard::from_letters(letters) });
             }
         }
+        Automaton::assemble(dfa, edges)
+    }
+
+    fn assemble(dfa: Dfa, edges: Vec<Edge>) -> Automaton {
         let trap = find_trap(&dfa);
-        Automaton { dfa, edges, trap }
+        let mut cubes = Vec::new();
+        let mut first_cube = vec![0u32; dfa.len() + 1];
+        for e in &edges {
+            first_cube[e.from as usize + 1] += e.guard.cubes().len() as u32;
+        }
+        for s in 0..dfa.len() {
+            first_cube[s + 1] += first_cube[s];
+        }
+        let mut by_state: Vec<Vec<(u64, u64, u32)>> = vec![Vec::new(); dfa.len()];
+        for e in &edges {
+            by_state[e.from as usize]
+                .extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
+        }
+        for row in by_state {
+            cubes.extend(row);
+        }
+        Automaton { dfa, edges, trap, cubes, first_cube }
     }
 
     /// An automaton from stored parts: `accepting.len()` states, state 0 initial, and edges whose
@@ -89,9 +113,10 @@ impl Automaton {
         names: &[String],
     ) -> std::result::Result<Automaton, (Option<usize>, String)> {
         let n = accepting.len();
-        let letters = 1usize << atoms;
-        let mut delta: Vec<Option<u32>> = vec![None; n * letters];
+        let mut out: Vec<Vec<(u32, Letters)>> = vec![Vec::new(); n];
+        let mut seen: Vec<Letters> = vec![Letters::none(atoms); n];
         let mut pairs = std::collections::HashSet::new();
+        let letter_text = |l: u64| Cube::new(full_mask(atoms), l).text(names);
         for (i, e) in edges.iter().enumerate() {
             if e.from as usize >= n || e.to as usize >= n {
                 return Err((Some(i), format!("the automaton has {n} states, numbered from 0")));
@@ -102,35 +127,32 @@ impl Automaton {
                     format!("a second edge from state {} to state {}", e.from, e.to),
                 ));
             }
-            for l in 0..letters {
-                if !e.guard.covers(l as u32) {
-                    continue;
-                }
-                let slot = &mut delta[e.from as usize * letters + l];
-                if let Some(other) = slot {
-                    let letter = Cube::new((1 << atoms) - 1, l as u32).text(names);
-                    return Err((
-                        Some(i),
-                        format!(
-                            "not deterministic: on {letter}, state {} goes to both {other} and {}",
-                            e.from, e.to
-                        ),
-                    ));
-                }
-                *slot = Some(e.to);
+            let letters = e.guard.letters(atoms);
+            let from = e.from as usize;
+            if let Some(l) = letters.and(&seen[from]).min_letter() {
+                let other = out[from].iter().find(|(_, m)| m.contains(l)).expect("seen").0;
+                return Err((
+                    Some(i),
+                    format!(
+                        "not deterministic: on {}, state {} goes to both {other} and {}",
+                        letter_text(l),
+                        e.from,
+                        e.to
+                    ),
+                ));
             }
+            seen[from] = seen[from].or(&letters);
+            out[from].push((e.to, letters));
         }
-        if let Some(missing) = delta.iter().position(Option::is_none) {
-            let letter = Cube::new((1 << atoms) - 1, (missing % letters) as u32).text(names);
+        if let Some((s, l)) =
+            seen.iter().enumerate().find_map(|(s, l)| l.not().min_letter().map(|l| (s, l)))
+        {
             return Err((
                 None,
-                format!("not complete: state {} has no edge for {letter}", missing / letters),
+                format!("not complete: state {s} has no edge for {}", letter_text(l)),
             ));
         }
-        let dfa =
-            Dfa::new(atoms, delta.into_iter().map(|t| t.expect("complete")).collect(), accepting);
-        let trap = find_trap(&dfa);
-        Ok(Automaton { dfa, edges, trap })
+        Ok(Automaton::assemble(Dfa::new(atoms, out, accepting), edges))
     }
 
     /// The transition table.
@@ -141,6 +163,18 @@ impl Automaton {
     /// The edges, by source then target.
     pub fn edges(&self) -> &[Edge] {
         &self.edges
+    }
+
+    /// The successor of `state` on `letter` (bit i is atom i), from the guards' cubes.
+    #[inline]
+    pub fn step(&self, state: u32, letter: u64) -> u32 {
+        let (a, b) = (self.first_cube[state as usize], self.first_cube[state as usize + 1]);
+        for &(care, value, to) in &self.cubes[a as usize..b as usize] {
+            if letter & care == value {
+                return to;
+            }
+        }
+        unreachable!("the guards leaving a state cover every letter")
     }
 
     /// The number of states.
@@ -178,24 +212,35 @@ impl Automaton {
         }
     }
 
+    /// The letters that leave `state` for another state that is not the trap.
+    pub fn progress_letters(&self, state: u32) -> Letters {
+        self.dfa
+            .edges(state)
+            .iter()
+            .filter(|(t, _)| *t != state && Some(*t) != self.trap)
+            .fold(Letters::none(self.dfa.atoms()), |acc, (_, l)| acc.or(l))
+    }
+
     /// D^q: the disjunction of the guards of the edges that leave `state` for another state
     /// that is not the trap, simplified like a guard.
     pub fn progress_guard(&self, state: u32) -> Guard {
-        let letters = self.dfa.letters() as u32;
-        let accepts: Vec<bool> = (0..letters)
-            .map(|l| {
-                let t = self.dfa.step(state, l);
-                t != state && Some(t) != self.trap
-            })
-            .collect();
-        Guard::from_letters(&accepts)
+        Guard::from_letters(&self.progress_letters(state))
     }
 }
 
-/// The first rejecting state that every letter leads back to itself.
+/// The mask of `atoms` atoms.
+pub fn full_mask(atoms: usize) -> u64 {
+    if atoms >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << atoms) - 1
+    }
+}
+
+/// The first rejecting state whose only edge leads back to itself.
 fn find_trap(dfa: &Dfa) -> Option<u32> {
     (0..dfa.len() as u32)
-        .find(|&s| !dfa.is_accepting(s) && (0..dfa.letters() as u32).all(|l| dfa.step(s, l) == s))
+        .find(|&s| !dfa.is_accepting(s) && matches!(dfa.edges(s), [(t, _)] if *t == s))
 }
 
 /// A task's automaton with the atoms its letters read (bit i is `atoms[i]`).
@@ -219,11 +264,11 @@ fn check_atoms(spec: &Spec, task: TaskId, atoms: usize) -> Result<()> {
         return Err(Error::new(
             ErrorKind::TooLarge,
             format!(
-                "task `{}` reads {atoms} atoms; an automaton reads at most {MAX_ATOMS}",
+                "task `{}` reads {atoms} atoms; an automaton reads at most {MAX_ATOMS} (one bit of a 64-bit letter each)",
                 spec.task(task).name
             ),
         )
-        .with_help("split the task into sub-tasks over fewer atoms"));
+        .with_help("split the task into sub-tasks over fewer atoms each"));
     }
     Ok(())
 }
@@ -233,7 +278,7 @@ pub fn compile_task(spec: &Spec, task: TaskId, max_states: usize) -> Result<Task
     let mut atoms = spec.task(task).atoms();
     atoms.sort();
     check_atoms(spec, task, atoms.len())?;
-    let dfa = translate(&spec.task(task).formula, &atoms, max_states)?;
+    let dfa = translate(&spec.task(task).formula, &atoms, &Limits::new(max_states))?;
     Ok(TaskAutomaton { atoms, automaton: Automaton::new(&dfa) })
 }
 
@@ -275,7 +320,7 @@ pub fn product(
             Acceptance::Both => f[0] && f[1],
             Acceptance::Either => f[0] || f[1],
         },
-        max_states,
+        &Limits::new(max_states),
     )?;
     Ok(TaskAutomaton { atoms, automaton: Automaton::new(&dfa) })
 }
@@ -285,34 +330,77 @@ pub fn product(
 /// exactly the trajectories on which `task` accepts. For a flat task this is its own automaton.
 pub fn compile_flat(spec: &Spec, task: TaskId, max_states: usize) -> Result<TaskAutomaton> {
     let order = spec.task_order(task);
-    let automata: Vec<TaskAutomaton> =
-        order.iter().map(|&t| compile_task(spec, t, max_states)).collect::<Result<_>>()?;
-    let mut preds: Vec<PredId> = automata
+    let mut automata: Vec<Option<TaskAutomaton>> = vec![None; spec.tasks().len()];
+    for &t in &order {
+        automata[t.index()] = Some(compile_task(spec, t, max_states)?);
+    }
+    let order: Vec<usize> = order.iter().map(|t| t.index()).collect();
+    compose_hierarchy(&order, |t| automata[t].as_ref().expect("compiled"), max_states)
+}
+
+/// The flat equivalent of `tasks[root]`, from compiled automata (`Atom::Task(t)` names
+/// `tasks[t]`): see [`compile_flat`].
+pub fn flatten(tasks: &[TaskAutomaton], root: usize, max_states: usize) -> Result<TaskAutomaton> {
+    compose_hierarchy(&task_order(tasks, root), |t| &tasks[t], max_states)
+}
+
+/// The composition of the tasks of `order` (children first, the root last).
+fn compose_hierarchy<'a>(
+    order: &[usize],
+    automaton: impl Fn(usize) -> &'a TaskAutomaton,
+    max_states: usize,
+) -> Result<TaskAutomaton> {
+    let mut preds: Vec<PredId> = order
         .iter()
-        .flat_map(|a| {
-            a.atoms.iter().filter_map(|a| if let Atom::Pred(p) = a { Some(*p) } else { None })
+        .flat_map(|&t| {
+            automaton(t).atoms.iter().filter_map(|a| {
+                if let Atom::Pred(p) = a {
+                    Some(*p)
+                } else {
+                    None
+                }
+            })
         })
         .collect();
     preds.sort();
     preds.dedup();
-    check_atoms(spec, task, preds.len())?;
-    let components: Vec<Component> = automata
+    if preds.len() > MAX_ATOMS {
+        return Err(Error::new(
+            ErrorKind::TooLarge,
+            format!(
+                "the flat composition reads {} predicates; an automaton reads at most {MAX_ATOMS} (one bit of a 64-bit letter each)",
+                preds.len()
+            ),
+        )
+        .with_help("train the hierarchy itself: each of its automata reads fewer atoms"));
+    }
+    let components: Vec<Component> = order
         .iter()
-        .map(|a| Component {
-            dfa: a.automaton.dfa(),
-            inputs: a
-                .atoms
-                .iter()
-                .map(|atom| match atom {
-                    Atom::Pred(p) => Wire::Letter(preds.binary_search(p).expect("collected above")),
-                    Atom::Task(c) => {
-                        Wire::Accepting(order.iter().position(|t| t == c).expect("children first"))
-                    }
-                })
-                .collect(),
+        .map(|&t| {
+            let a = automaton(t);
+            Component {
+                dfa: a.automaton.dfa(),
+                inputs: a
+                    .atoms
+                    .iter()
+                    .map(|atom| match atom {
+                        Atom::Pred(p) => {
+                            Wire::Letter(preds.binary_search(p).expect("collected above"))
+                        }
+                        Atom::Task(c) => Wire::Accepting(
+                            order.iter().position(|&t| t == c.index()).expect("children first"),
+                        ),
+                    })
+                    .collect(),
+            }
         })
         .collect();
-    let dfa = compose(&components, preds.len(), |flags| flags[flags.len() - 1], max_states)?;
+    let dfa = compose(
+        &components,
+        preds.len(),
+        |flags| flags[flags.len() - 1],
+        &Limits::new(max_states),
+    )?;
     Ok(TaskAutomaton {
         atoms: preds.into_iter().map(Atom::Pred).collect(),
         automaton: Automaton::new(&dfa),

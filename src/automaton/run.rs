@@ -36,7 +36,7 @@ impl<'a> Monitor<'a> {
     pub fn step(&mut self, pred: impl Fn(PredId) -> bool) -> bool {
         for i in 0..self.order.len() {
             let task = &self.tasks[self.order[i]];
-            let mut letter = 0u32;
+            let mut letter = 0u64;
             for (bit, atom) in task.atoms.iter().enumerate() {
                 let on = match *atom {
                     Atom::Pred(p) => pred(p),
@@ -49,9 +49,9 @@ impl<'a> Monitor<'a> {
                         self.tasks[c.index()].automaton.is_accepting(self.states[j])
                     }
                 };
-                letter |= u32::from(on) << bit;
+                letter |= u64::from(on) << bit;
             }
-            self.states[i] = task.automaton.dfa().step(self.states[i], letter);
+            self.states[i] = task.automaton.step(self.states[i], letter);
         }
         self.is_accepting()
     }
@@ -97,8 +97,8 @@ pub fn task_order(tasks: &[TaskAutomaton], root: usize) -> Vec<usize> {
     out
 }
 
-/// The letters over the sorted union of two automata's atom names, and how a letter reads for
-/// each automaton.
+/// The letters over the sorted union of two automata's atom names, and how each automaton's
+/// atoms map into it.
 #[derive(Clone, Debug)]
 pub struct Alphabet {
     /// The union of the names, sorted; bit i of a letter is `names[i]`.
@@ -119,46 +119,59 @@ impl Alphabet {
         Alphabet { names, sides }
     }
 
-    /// The number of letters.
-    pub fn letters(&self) -> u32 {
-        1 << self.names.len()
+    /// Side `side`'s automaton (0 for a, 1 for b) over the union.
+    pub fn lift(&self, side: usize, dfa: &Dfa) -> Dfa {
+        dfa.rename(self.names.len(), &self.sides[side])
     }
 
     /// `letter` as side `side` (0 for a, 1 for b) reads it.
-    pub fn restrict(&self, side: usize, letter: u32) -> u32 {
+    pub fn restrict(&self, side: usize, letter: u64) -> u64 {
         self.sides[side].iter().enumerate().map(|(i, &b)| (letter >> b & 1) << i).sum()
     }
 
     /// A letter as text: `a & !b`.
-    pub fn text(&self, letter: u32) -> String {
-        let full = if self.names.is_empty() { 0 } else { (1u32 << self.names.len()) - 1 };
-        super::Cube::new(full, letter).text(&self.names)
+    pub fn text(&self, letter: u64) -> String {
+        super::Cube::new(super::full_mask(self.names.len()), letter).text(&self.names)
     }
+}
+
+type Pair = (u32, u32);
+
+/// The pairs a pair of states moves to, each with the smallest letter that leads there, in
+/// order of that letter.
+fn pair_successors(a: &Dfa, b: &Dfa, p: Pair) -> Vec<(u64, Pair)> {
+    let mut out: Vec<(u64, Pair)> = Vec::new();
+    for (ta, la) in a.edges(p.0) {
+        for (tb, lb) in b.edges(p.1) {
+            if let Some(l) = la.and(lb).min_letter() {
+                out.push((l, (*ta, *tb)));
+            }
+        }
+    }
+    out.sort_unstable();
+    out
 }
 
 /// A shortest word on which two automata disagree, or `None` when they accept the same
 /// language. Atoms are matched by name; each letter of the word is over `names`, the sorted
-/// union of both atom lists. Words are non-empty (trajectories have at least one state).
+/// union of both atom lists. Words are non-empty (trajectories have at least one state). Of
+/// the shortest words, the one whose letters are smallest step by step (as numbers) is given.
 pub fn shortest_difference(
     a: &Dfa,
     a_names: &[String],
     b: &Dfa,
     b_names: &[String],
-) -> (Vec<String>, Option<Vec<u32>>) {
+) -> (Vec<String>, Option<Vec<u64>>) {
     let alphabet = Alphabet::new(a_names, b_names);
-    let letters = alphabet.letters();
-    let restrict = |letter: u32, side: usize| alphabet.restrict(side, letter);
+    let (a, b) = (alphabet.lift(0, a), alphabet.lift(1, b));
     let names = alphabet.names.clone();
-    let (pa, pb) = (0, 1);
     // Pairs reached by non-empty words, each with the pair and letter it was first reached from
     // (`None`: from the initial pair, which the empty word alone does not count for).
-    type Pair = (u32, u32);
-    let mut parent: HashMap<Pair, (Option<Pair>, u32)> = HashMap::new();
+    let mut parent: HashMap<Pair, (Option<Pair>, u64)> = HashMap::new();
     let mut queue: VecDeque<(Pair, bool)> = VecDeque::from([((0, 0), true)]);
     while let Some((pair, initial)) = queue.pop_front() {
         let came_from = if initial { None } else { Some(pair) };
-        for l in 0..letters {
-            let next = (a.step(pair.0, restrict(l, pa)), b.step(pair.1, restrict(l, pb)));
+        for (l, next) in pair_successors(&a, &b, pair) {
             if parent.contains_key(&next) {
                 continue;
             }
@@ -181,7 +194,7 @@ pub fn shortest_difference(
 }
 
 /// An infinite word `prefix · cycle^ω`, as (prefix, cycle).
-pub type Lasso = (Vec<u32>, Vec<u32>);
+pub type Lasso = (Vec<u64>, Vec<u64>);
 
 /// A word on which two automata differ as automata over infinite words, each read as a
 /// deterministic Büchi automaton whose accepting states are absorbing (tlc's automata, and the
@@ -196,16 +209,13 @@ pub fn omega_difference(
     b_names: &[String],
 ) -> (Vec<String>, Option<Lasso>) {
     let alphabet = Alphabet::new(a_names, b_names);
-    let letters = alphabet.letters();
-    let restrict = |letter: u32, side: usize| alphabet.restrict(side, letter);
+    let (a, b) = (alphabet.lift(0, a), alphabet.lift(1, b));
     let names = alphabet.names.clone();
-    let (pa, pb) = (0, 1);
-    type Pair = (u32, u32);
-    let step = |p: Pair, l: u32| (a.step(p.0, restrict(l, pa)), b.step(p.1, restrict(l, pb)));
+    let successors = |p: Pair| pair_successors(&a, &b, p);
     // breadth-first over pairs from the initial pair, with the word that reaches each
-    let mut parent: HashMap<Pair, Option<(Pair, u32)>> = HashMap::from([((0, 0), None)]);
+    let mut parent: HashMap<Pair, Option<(Pair, u64)>> = HashMap::from([((0, 0), None)]);
     let mut queue = VecDeque::from([(0u32, 0u32)]);
-    let path = |parent: &HashMap<Pair, Option<(Pair, u32)>>, mut at: Pair| {
+    let path = |parent: &HashMap<Pair, Option<(Pair, u64)>>, mut at: Pair| {
         let mut word = Vec::new();
         while let Some(Some((prev, l))) = parent.get(&at) {
             word.push(*l);
@@ -220,14 +230,13 @@ pub fn omega_difference(
             // One side has accepted for good; they differ iff the other can avoid acceptance
             // forever from here: a cycle of pairs whose other side does not accept.
             let avoids = |q: Pair| if fa { !b.is_accepting(q.1) } else { !a.is_accepting(q.0) };
-            if let Some((to_x, cycle)) = avoiding_cycle(p, letters, &step, &avoids) {
+            if let Some((to_x, cycle)) = avoiding_cycle(p, &successors, &avoids) {
                 let mut prefix = path(&parent, p);
                 prefix.extend(to_x);
                 return (names, Some((prefix, cycle)));
             }
         }
-        for l in 0..letters {
-            let y = step(p, l);
+        for (l, y) in successors(p) {
             if let std::collections::hash_map::Entry::Vacant(e) = parent.entry(y) {
                 e.insert(Some((p, l)));
                 queue.push_back(y);
@@ -240,19 +249,16 @@ pub fn omega_difference(
 /// From `p`, a word to some pair x and a non-empty word from x back to x, staying among pairs
 /// where `keep` holds (`p` included).
 fn avoiding_cycle(
-    p: (u32, u32),
-    letters: u32,
-    step: &impl Fn((u32, u32), u32) -> (u32, u32),
-    keep: &impl Fn((u32, u32)) -> bool,
-) -> Option<(Vec<u32>, Vec<u32>)> {
-    type Pair = (u32, u32);
+    p: Pair,
+    successors: &impl Fn(Pair) -> Vec<(u64, Pair)>,
+    keep: &impl Fn(Pair) -> bool,
+) -> Option<(Vec<u64>, Vec<u64>)> {
     // words from `from` to every pair it reaches, breadth-first, within `keep`
-    let reach = |from: Pair| -> HashMap<Pair, Vec<u32>> {
-        let mut words: HashMap<Pair, Vec<u32>> = HashMap::new();
+    let reach = |from: Pair| -> HashMap<Pair, Vec<u64>> {
+        let mut words: HashMap<Pair, Vec<u64>> = HashMap::new();
         let mut queue = VecDeque::from([(from, Vec::new())]);
         while let Some((x, w)) = queue.pop_front() {
-            for l in 0..letters {
-                let y = step(x, l);
+            for (l, y) in successors(x) {
                 if !keep(y) || words.contains_key(&y) {
                     continue;
                 }
@@ -266,7 +272,7 @@ fn avoiding_cycle(
     };
     let mut from_p = reach(p);
     from_p.insert(p, Vec::new());
-    let mut pairs: Vec<(Pair, Vec<u32>)> = from_p.into_iter().collect();
+    let mut pairs: Vec<(Pair, Vec<u64>)> = from_p.into_iter().collect();
     pairs.sort_by(|a, b| a.1.len().cmp(&b.1.len()).then(a.1.cmp(&b.1)));
     for (x, to_x) in pairs {
         if let Some(cycle) = reach(x).remove(&x) {

@@ -1,7 +1,11 @@
-//! scTLTL to DFA by formula progression over explicit letters.
+//! scTLTL to DFA by symbolic formula progression.
 //!
-//! A state is a normalised formula: the obligation that the rest of the trajectory, from the
-//! next letter on, must meet. Reading letter v turns obligation φ into prog(φ, v):
+//! A state is an obligation on the rest of the trajectory, from the next letter on: a positive
+//! Boolean combination of *obligations* (literals and temporal formulas), kept as a BDD whose
+//! variables are the obligations. This form is canonical up to propositional equivalence and
+//! does not grow under `|` the way a disjunctive normal form does.
+//!
+//! Reading letter v turns obligation φ into prog(φ, v):
 //!
 //! | φ | prog(φ, v) |
 //! |---|---|
@@ -14,295 +18,355 @@
 //! | `a T b` | window(prog(a, v), b) \| a T b |
 //! | `window(r, b)` | (prog(b, v) if prog(r, v) = true, else false) \| window(prog(r, v), b) |
 //!
-//! `window(r, b)` (see [`Node::Window`]) is a `T`'s left operand still reading its window: the
+//! `window(r, b)` is a `T`'s left operand still reading its window (r is itself a state): the
 //! window closes at a letter where b's obligation starts, and r must then be met by the window
-//! alone. Every obligation other than `true` needs at least one more letter, and the smart
-//! constructors fold constants away, so the trajectory is accepted exactly when the state after
-//! its last letter is `true`; `true` is absorbing and `false` is the trap.
+//! alone.
 //!
-//! Progression alone keeps growing formulas that mean the same (`F q & (b | (F q & a U b))`,
-//! ...), so every successor is put in a disjunctive normal form over obligations (literals and
-//! temporal formulas): clauses are sets, a clause that holds a literal and its negation is
-//! dropped, a clause that contains another is dropped, and `exists` is dropped from a clause
-//! with another obligation (which needs the next state anyway). Windows hold one clause each
-//! (`window(r1 | r2, b) = window(r1, b) | window(r2, b)`). Obligations are then drawn from a
-//! finite set, so the construction ends; the result is minimised afterwards.
+//! Symbolically (as in Couvreur's translation behind Spot's `ltl_to_tgba_fm`), each
+//! obligation's one-step expansion is one BDD over the atoms (ordered first) and the successor
+//! obligations: E(φ)(v, next) = prog(φ, v) read over `next`. A state's expansion is its BDD
+//! with every obligation variable replaced by that obligation's expansion; cutting that diagram
+//! where the atoms end gives the partition of the alphabet into letter classes with one
+//! successor state each. So each state costs what its diagram costs, never 2^atoms.
+//!
+//! Every obligation other than `true` needs at least one more letter, so the trajectory is
+//! accepted exactly when the state after its last letter is `true`; `true` is absorbing and
+//! `false` is the trap. `exists` next to another obligation is dropped (that one needs the
+//! next position anyway). The result is minimised afterwards.
 
 use std::collections::HashMap;
 
+use biodivine_lib_bdd::{Bdd, BddPointer, BddVariable};
 use rustc_hash::FxHashMap;
-use smallvec::SmallVec;
 
-use super::dfa::{too_many_states, Dfa};
-use crate::error::Result;
+use super::dfa::Dfa;
+use super::letters::{sub_diagram, Builder, Letters, ONE, ZERO};
+use super::Limits;
+use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, Formula, Node};
 
-/// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised.
-///
-/// States are kept as normal forms over interned obligations (clauses of obligation ids), and
-/// each obligation's progression is computed once per letter it can tell apart, so the cost
-/// grows with the number of distinct obligations rather than with the size of every state.
-pub fn translate(formula: &Formula, atoms: &[Atom], max_states: usize) -> Result<Dfa> {
-    let bit: HashMap<Atom, u32> = atoms.iter().enumerate().map(|(i, &a)| (a, i as u32)).collect();
-    let letters = 1u32 << atoms.len();
-    let mut b = Builder {
-        bit,
-        obligations: Vec::new(),
-        ids: FxHashMap::default(),
-        memo: FxHashMap::default(),
-    };
-    let initial = b.clauses_of(formula);
-    let mut ids: FxHashMap<Dnf, u32> = FxHashMap::default();
+/// The most BDD variables of a translation (atoms and obligations together).
+const MAX_VARIABLES: u16 = u16::MAX - 2;
+
+/// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised,
+/// within `limits`.
+pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<Dfa> {
+    let mut t = Translator::new(atoms);
+    let initial = t.state_of(formula)?;
+    let mut ids: FxHashMap<Bdd, u32> = FxHashMap::default();
     let mut states = vec![initial.clone()];
     ids.insert(initial, 0);
-    let mut delta = Vec::with_capacity(letters as usize);
+    let mut out = Vec::new();
     let mut i = 0;
     while i < states.len() {
-        let state = states[i].clone();
-        let relevant =
-            state.iter().flatten().fold(0, |m, &o| m | b.obligations[o as usize].relevant);
-        let mut seen: FxHashMap<u32, u32> = FxHashMap::default();
-        for letter in 0..letters {
-            let key = letter & relevant;
-            if let Some(&t) = seen.get(&key) {
-                delta.push(t);
-                continue;
-            }
-            let next = b.step(&state, letter);
-            let t = match ids.get(&next) {
-                Some(&t) => t,
+        limits.check(states.len(), states.len() - i)?;
+        let expansion = t.expand_state(&states[i].clone())?;
+        let mut edges = Vec::new();
+        for (letters, next) in t.classes(&expansion) {
+            let next = t.drop_exists(next);
+            let id = match ids.get(&next) {
+                Some(&id) => id,
                 None => {
-                    if states.len() >= max_states {
-                        return Err(too_many_states(max_states));
-                    }
-                    let t = states.len() as u32;
-                    ids.insert(next.clone(), t);
+                    limits.check_states(states.len() + 1)?;
+                    let id = states.len() as u32;
+                    ids.insert(next.clone(), id);
                     states.push(next);
-                    t
+                    id
                 }
             };
-            seen.insert(key, t);
-            delta.push(t);
+            edges.push((id, letters));
         }
+        out.push(edges);
         i += 1;
     }
-    // the empty clause is `true`: the state accepts
-    let accepting = states.iter().map(|s| s.first().is_some_and(|c| c.is_empty())).collect();
-    Ok(Dfa::new(atoms.len(), delta, accepting))
+    let accepting = states.iter().map(Bdd::is_true).collect();
+    Ok(Dfa::new(atoms.len(), out, accepting))
 }
 
-/// A clause: a sorted set of obligation ids (inline while small: clauses are built by the
-/// thousand).
-type Clause = SmallVec<[u32; 6]>;
-
-/// A normal form over obligation ids: a set of clauses; `[]` is `false` and `[[]]` is `true`.
-type Dnf = Vec<Clause>;
-
-struct Obligation {
-    formula: Formula,
-    /// The letter bits the obligation reads now.
-    relevant: u32,
-    /// `Some((atom, negated))` for a literal.
-    literal: Option<(Atom, bool)>,
-    exists: bool,
+/// An obligation: a BDD variable of the translation.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum Obligation {
+    /// A literal or temporal formula (or `exists`).
+    Formula(Formula),
+    /// `window(r, b)`, r a state.
+    Window(Bdd, Formula),
 }
 
-struct Builder {
-    bit: HashMap<Atom, u32>,
+struct Translator {
+    atoms: usize,
+    bit: HashMap<Atom, usize>,
     obligations: Vec<Obligation>,
-    ids: FxHashMap<Formula, u32>,
-    memo: FxHashMap<(u32, u32), std::rc::Rc<Dnf>>,
+    ids: FxHashMap<Obligation, u32>,
+    expansions: Vec<Option<Bdd>>,
+    exists: u32,
 }
 
-impl Builder {
-    fn id(&mut self, f: &Formula) -> u32 {
-        if let Some(&id) = self.ids.get(f) {
-            return id;
-        }
-        let mut relevant = 0;
-        f.visit_literals(&mut |l| relevant |= 1 << self.bit[&l.atom]);
-        let literal = match f.node() {
-            Node::Lit(l) => Some((l.atom, l.negated)),
-            _ => None,
+impl Translator {
+    fn new(atoms: &[Atom]) -> Translator {
+        let mut t = Translator {
+            atoms: atoms.len(),
+            bit: atoms.iter().enumerate().map(|(i, &a)| (a, i)).collect(),
+            obligations: Vec::new(),
+            ids: FxHashMap::default(),
+            expansions: Vec::new(),
+            exists: 0,
         };
-        let id = self.obligations.len() as u32;
-        let exists = matches!(f.node(), Node::Exists);
-        self.obligations.push(Obligation { formula: f.clone(), relevant, literal, exists });
-        self.ids.insert(f.clone(), id);
-        id
+        t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
+        t
     }
 
-    /// The normal form of a formula, over obligation ids.
-    fn clauses_of(&mut self, f: &Formula) -> Dnf {
-        let clauses: Dnf = dnf(f).iter().map(|c| c.iter().map(|o| self.id(o)).collect()).collect();
-        self.simplify(clauses)
+    fn intern(&mut self, o: Obligation) -> Result<u32> {
+        if let Some(&k) = self.ids.get(&o) {
+            return Ok(k);
+        }
+        let k = self.obligations.len() as u32;
+        if self.atoms + k as usize >= MAX_VARIABLES as usize {
+            return Err(Error::new(
+                ErrorKind::TooLarge,
+                format!(
+                    "the formula needs more than {} obligations to translate",
+                    MAX_VARIABLES as usize - self.atoms
+                ),
+            )
+            .with_help("split the task into smaller tasks"));
+        }
+        self.obligations.push(o.clone());
+        self.expansions.push(None);
+        self.ids.insert(o, k);
+        Ok(k)
     }
 
-    /// The successor of a state on `letter`.
-    fn step(&mut self, state: &Dnf, letter: u32) -> Dnf {
-        let mut out: Dnf = Vec::new();
-        for clause in state {
-            let mut acc: Dnf = vec![Clause::new()];
-            for &o in clause {
-                let part = self.progress_obligation(o, letter);
-                if part.len() == 1 && part[0].is_empty() {
-                    continue; // met: `true` changes nothing in a conjunction
+    fn literal(&self, var: usize, positive: bool) -> Bdd {
+        let mut b = Builder::new(MAX_VARIABLES);
+        let root = if positive { b.mk(var as u16, ZERO, ONE) } else { b.mk(var as u16, ONE, ZERO) };
+        b.finish(root)
+    }
+
+    fn constant(&self, value: bool) -> Bdd {
+        Builder::new(MAX_VARIABLES).finish(if value { ONE } else { ZERO })
+    }
+
+    fn obligation(&self, k: u32) -> Bdd {
+        self.literal(self.atoms + k as usize, true)
+    }
+
+    /// A formula as a state: its Boolean structure over obligations.
+    fn state_of(&mut self, f: &Formula) -> Result<Bdd> {
+        Ok(match f.node() {
+            Node::True => self.constant(true),
+            Node::False => self.constant(false),
+            Node::And(fs) => {
+                let mut acc = self.constant(true);
+                for g in fs {
+                    acc = acc.and(&self.state_of(g)?);
                 }
-                let mut next = Vec::with_capacity(acc.len() * part.len());
-                for a in &acc {
-                    for p in part.iter() {
-                        let mut c = a.clone();
-                        c.extend_from_slice(p);
-                        next.push(c);
+                acc
+            }
+            Node::Or(fs) => {
+                let mut acc = self.constant(false);
+                for g in fs {
+                    acc = acc.or(&self.state_of(g)?);
+                }
+                acc
+            }
+            _ => {
+                let k = self.intern(Obligation::Formula(f.clone()))?;
+                self.obligation(k)
+            }
+        })
+    }
+
+    /// What a formula must meet from the next position on: `exists` for `true`.
+    fn later(&mut self, f: &Formula) -> Result<Bdd> {
+        match f.node() {
+            Node::True => Ok(self.obligation(self.exists)),
+            _ => self.state_of(f),
+        }
+    }
+
+    /// E(f) of a formula: prog(f, v) over the atoms and the next obligations.
+    fn expand_formula(&mut self, f: &Formula) -> Result<Bdd> {
+        Ok(match f.node() {
+            Node::True => self.constant(true),
+            Node::False => self.constant(false),
+            Node::And(fs) => {
+                let mut acc = self.constant(true);
+                for g in fs {
+                    acc = acc.and(&self.expand_formula(g)?);
+                }
+                acc
+            }
+            Node::Or(fs) => {
+                let mut acc = self.constant(false);
+                for g in fs {
+                    acc = acc.or(&self.expand_formula(g)?);
+                }
+                acc
+            }
+            _ => {
+                let k = self.intern(Obligation::Formula(f.clone()))?;
+                self.expand(k)?
+            }
+        })
+    }
+
+    /// E(o) of obligation `k`, computed once.
+    fn expand(&mut self, k: u32) -> Result<Bdd> {
+        if let Some(e) = &self.expansions[k as usize] {
+            return Ok(e.clone());
+        }
+        let itself = self.obligation(k);
+        let e = match self.obligations[k as usize].clone() {
+            Obligation::Window(r, b) => {
+                let rest = self.expand_state(&r)?;
+                let closes = self.expand_formula(&b)?;
+                let mut acc = self.constant(false);
+                for (class, next) in self.classes(&rest) {
+                    let class = self.in_universe(&class);
+                    let mut leaf =
+                        if next.is_true() { closes.clone() } else { self.constant(false) };
+                    if !next.is_false() {
+                        let w = self.intern(Obligation::Window(next, b.clone()))?;
+                        leaf = leaf.or(&self.obligation(w));
+                    }
+                    acc = acc.or(&class.and(&leaf));
+                }
+                acc
+            }
+            Obligation::Formula(f) => match f.node() {
+                Node::Lit(l) => self.literal(self.bit[&l.atom], !l.negated),
+                Node::Exists => self.constant(true),
+                Node::Next(g) => self.later(g)?,
+                Node::Eventually(g) => self.expand_formula(g)?.or(&itself),
+                Node::Until(a, b) => {
+                    let a = self.expand_formula(a)?;
+                    self.expand_formula(b)?.or(&a.and(&itself))
+                }
+                Node::Then(a, b) => {
+                    let start = self.state_of(a)?;
+                    let rest = self.expand_state(&start)?;
+                    let mut acc = itself.clone();
+                    for (class, next) in self.classes(&rest) {
+                        if next.is_false() {
+                            continue;
+                        }
+                        let class = self.in_universe(&class);
+                        let w = self.intern(Obligation::Window(next, b.clone()))?;
+                        acc = acc.or(&class.and(&self.obligation(w)));
+                    }
+                    acc
+                }
+                Node::True | Node::False | Node::And(_) | Node::Or(_) | Node::Window(..) => {
+                    unreachable!("not an obligation: {f:?}")
+                }
+            },
+        };
+        self.expansions[k as usize] = Some(e.clone());
+        Ok(e)
+    }
+
+    /// A state's expansion: every obligation variable of `state` replaced by its expansion.
+    fn expand_state(&mut self, state: &Bdd) -> Result<Bdd> {
+        let mut image: Vec<Bdd> = Vec::with_capacity(state.size());
+        for p in state.pointers() {
+            let e = if p.is_zero() {
+                self.constant(false)
+            } else if p.is_one() {
+                self.constant(true)
+            } else {
+                let k = (state.var_of(p).to_index() - self.atoms) as u32;
+                let e = self.expand(k)?;
+                let lo = &image[state.low_link_of(p).to_index()];
+                let hi = &image[state.high_link_of(p).to_index()];
+                // states are monotone in their obligations, so lo implies hi
+                lo.or(&e.and(hi))
+            };
+            image.push(e);
+        }
+        Ok(image.pop().expect("a diagram has a root"))
+    }
+
+    /// The letter classes of an expansion, each with its successor state: the diagram cut
+    /// where the atoms end.
+    fn classes(&self, expansion: &Bdd) -> Vec<(Letters, Bdd)> {
+        let n = self.atoms;
+        let is_atom = |p: BddPointer| !p.is_terminal() && expansion.var_of(p).to_index() < n;
+        let mut cuts: Vec<BddPointer> = Vec::new();
+        let mut seen = rustc_hash::FxHashSet::default();
+        let root = expansion.root_pointer();
+        if is_atom(root) {
+            for p in expansion.pointers().filter(|&p| is_atom(p)) {
+                for c in [expansion.low_link_of(p), expansion.high_link_of(p)] {
+                    if !is_atom(c) && seen.insert(c) {
+                        cuts.push(c);
                     }
                 }
-                // absorb as the product grows, so that it stays small
-                acc = if next.len() > 1 { self.simplify(next) } else { next };
-                if acc.is_empty() {
-                    break;
-                }
             }
-            out.extend(acc);
+        } else {
+            cuts.push(root);
         }
-        self.simplify(out)
-    }
-
-    fn progress_obligation(&mut self, o: u32, letter: u32) -> std::rc::Rc<Dnf> {
-        let key = (o, letter & self.obligations[o as usize].relevant);
-        if let Some(d) = self.memo.get(&key) {
-            return d.clone();
-        }
-        let f = self.obligations[o as usize].formula.clone();
-        let d = std::rc::Rc::new(self.clauses_of(&progress(&f, letter, &self.bit)));
-        self.memo.insert(key, d.clone());
-        d
-    }
-
-    /// Sorted sets, `exists` dropped beside another obligation, contradictions dropped, and
-    /// clauses that contain another dropped.
-    fn simplify(&self, clauses: Dnf) -> Dnf {
-        let mut clauses: Dnf = clauses
-            .into_iter()
-            .filter_map(|mut c| {
-                c.sort_unstable();
-                c.dedup();
-                if c.len() > 1 {
-                    c.retain(|o| !self.obligations[*o as usize].exists);
+        cuts.into_iter()
+            .map(|cut| {
+                let mut b = Builder::new(n as u16);
+                let mut image: FxHashMap<usize, u32> = FxHashMap::default();
+                let mut root_image = if cut == root { ONE } else { ZERO };
+                for p in expansion.pointers().filter(|&p| is_atom(p)) {
+                    let child = |c: BddPointer, image: &FxHashMap<usize, u32>| {
+                        if c == cut {
+                            ONE
+                        } else if is_atom(c) {
+                            image[&c.to_index()]
+                        } else {
+                            ZERO
+                        }
+                    };
+                    let lo = child(expansion.low_link_of(p), &image);
+                    let hi = child(expansion.high_link_of(p), &image);
+                    let node = b.mk(expansion.var_of(p).to_index() as u16, lo, hi);
+                    image.insert(p.to_index(), node);
+                    root_image = node;
                 }
-                let contradictory = c.iter().any(|&o| {
-                    self.obligations[o as usize].literal.is_some_and(|(atom, negated)| {
-                        c.iter().any(|&p| {
-                            self.obligations[p as usize].literal == Some((atom, !negated))
-                        })
-                    })
-                });
-                (!contradictory).then_some(c)
+                let letters = Letters::from_bdd(b.finish(root_image));
+                (letters, sub_diagram(expansion, cut, MAX_VARIABLES))
             })
-            .collect();
-        clauses.sort_unstable_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
-        clauses.dedup();
-        let mut kept: Dnf = Vec::with_capacity(clauses.len());
-        for c in clauses {
-            if !kept.iter().any(|k| k.iter().all(|o| c.binary_search(o).is_ok())) {
-                kept.push(c);
-            }
-        }
-        kept
+            .collect()
     }
-}
 
-/// prog(φ, letter): see the module documentation.
-pub fn progress(f: &Formula, letter: u32, bit: &HashMap<Atom, u32>) -> Formula {
-    let p = |g: &Formula| progress(g, letter, bit);
-    match f.node() {
-        Node::True | Node::False => f.clone(),
-        Node::Lit(l) => Formula::constant((letter >> bit[&l.atom] & 1 == 1) != l.negated),
-        Node::And(fs) => Formula::and(fs.iter().map(p)),
-        Node::Or(fs) => Formula::or(fs.iter().map(p)),
-        Node::Next(g) => later(g.clone()),
-        Node::Exists => Formula::tt(),
-        Node::Eventually(g) => Formula::or([p(g), f.clone()]),
-        Node::Until(a, b) => Formula::or([p(b), Formula::and([p(a), f.clone()])]),
-        Node::Then(a, b) => Formula::or([windows(&normalize(&p(a)), b), f.clone()]),
-        Node::Window(r, b) => {
-            let rest = normalize(&p(r));
-            let closes = if matches!(rest.node(), Node::True) { p(b) } else { Formula::ff() };
-            Formula::or([closes, windows(&rest, b)])
-        }
-    }
-}
-
-/// An obligation on the next position: that position must exist, so `true` there is
-/// `exists`, not the constant (which would accept a trajectory that ends now).
-fn later(f: Formula) -> Formula {
-    match f.node() {
-        Node::True => Formula::exists(),
-        _ => f,
-    }
-}
-
-/// `window(rest, b)` on the next position, split over the clauses of `rest` (which is in
-/// normal form).
-fn windows(rest: &Formula, b: &Formula) -> Formula {
-    let window = |c: &Formula| later(Formula::window(c.clone(), b.clone()));
-    match rest.node() {
-        Node::Or(clauses) => Formula::or(clauses.iter().map(window)),
-        _ => window(rest),
-    }
-}
-
-/// The disjunctive normal form of an obligation: see the module documentation.
-pub fn normalize(f: &Formula) -> Formula {
-    let clauses = dnf(f);
-    Formula::or(clauses.into_iter().map(Formula::and))
-}
-
-fn dnf(f: &Formula) -> Vec<Vec<Formula>> {
-    let mut clauses = match f.node() {
-        Node::True => vec![Vec::new()],
-        Node::False => Vec::new(),
-        Node::Or(fs) => fs.iter().flat_map(dnf).collect(),
-        Node::And(fs) => {
-            let mut acc: Vec<Vec<Formula>> = vec![Vec::new()];
-            for g in fs {
-                let parts = dnf(g);
-                let mut next = Vec::with_capacity(acc.len() * parts.len());
-                for a in &acc {
-                    for p in &parts {
-                        next.push(a.iter().chain(p).cloned().collect());
-                    }
+    /// A letter class (over the atoms) as a diagram of the translation's variables.
+    fn in_universe(&self, class: &Letters) -> Bdd {
+        let bdd = class.bdd();
+        let mut b = Builder::new(MAX_VARIABLES);
+        let mut image: Vec<u32> = Vec::with_capacity(bdd.size());
+        for p in bdd.pointers() {
+            let node = if p.is_terminal() {
+                if p.is_one() {
+                    ONE
+                } else {
+                    ZERO
                 }
-                acc = next;
-            }
-            acc
+            } else {
+                let lo = image[bdd.low_link_of(p).to_index()];
+                let hi = image[bdd.high_link_of(p).to_index()];
+                b.mk(bdd.var_of(p).to_index() as u16, lo, hi)
+            };
+            image.push(node);
         }
-        _ => vec![vec![f.clone()]],
-    };
-    for c in &mut clauses {
-        c.sort();
-        c.dedup();
-        if c.len() > 1 {
-            c.retain(|o| !matches!(o.node(), Node::Exists));
-        }
+        b.finish(*image.last().expect("a root"))
     }
-    clauses.retain(|c| !contradictory(c));
-    clauses.sort_by_key(Vec::len);
-    clauses.dedup();
-    let mut kept: Vec<Vec<Formula>> = Vec::with_capacity(clauses.len());
-    for c in clauses {
-        if !kept.iter().any(|k| k.iter().all(|o| c.binary_search(o).is_ok())) {
-            kept.push(c);
-        }
-    }
-    kept
-}
 
-/// Whether a clause holds a literal and its negation.
-fn contradictory(clause: &[Formula]) -> bool {
-    clause.iter().any(|o| match o.node() {
-        Node::Lit(l) => clause.iter().any(
-            |p| matches!(p.node(), Node::Lit(m) if m.atom == l.atom && m.negated != l.negated),
-        ),
-        _ => false,
-    })
+    /// `exists` dropped where another obligation stands beside it: writing the state as
+    /// `exists & a | b` (a, b monotone, without `exists`), every satisfying assignment of `a`
+    /// other than the constant `true` sets some obligation, which needs the next position
+    /// anyway, so the state is `a | b` = `a` unless `a` is `true`.
+    fn drop_exists(&self, state: Bdd) -> Bdd {
+        let var = BddVariable::from_index(self.atoms + self.exists as usize);
+        if !state.support_set_contains(&var) {
+            return state;
+        }
+        let with = state.var_restrict(var, true);
+        if with.is_true() {
+            return state;
+        }
+        sub_diagram(&with, with.root_pointer(), MAX_VARIABLES)
+    }
 }

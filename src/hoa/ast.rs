@@ -6,6 +6,7 @@
 //! [`Label::Or`], so that a long chain stays shallow; both operators are associative, so the
 //! shape does not change the meaning.
 
+use crate::automaton::Letters;
 use crate::span::Span;
 
 /// One automaton of a HOA stream.
@@ -182,6 +183,54 @@ impl Label {
             Label::Or(l, r) => {
                 l.eval_in(letter, aliases, visible, memo)
                     || r.eval_in(letter, aliases, visible, memo)
+            }
+        })
+    }
+
+    /// The letters over `atoms` atomic propositions on which the label holds (propositions
+    /// from `atoms` on read false, aliases as [`Label::eval`] resolves them).
+    pub fn letters(&self, atoms: usize, aliases: &[(String, Label)]) -> Letters {
+        let mut memo = Vec::new();
+        self.letters_in(atoms, aliases, aliases.len(), &mut memo)
+    }
+
+    fn letters_in(
+        &self,
+        atoms: usize,
+        aliases: &[(String, Label)],
+        visible: usize,
+        memo: &mut Vec<Option<Letters>>,
+    ) -> Letters {
+        stacker::maybe_grow(STACK_RED_ZONE, STACK_GROWTH, || match self {
+            Label::True => Letters::all(atoms),
+            Label::False => Letters::none(atoms),
+            Label::Ap(i) if (*i as usize) < atoms => Letters::literal(atoms, *i as usize, true),
+            Label::Ap(_) => Letters::none(atoms),
+            Label::Alias(name) => {
+                let scope = aliases.get(..visible).unwrap_or(aliases);
+                let Some(j) = scope.iter().rposition(|(n, _)| n == name) else {
+                    return Letters::none(atoms);
+                };
+                if memo.len() < aliases.len() {
+                    memo.resize(aliases.len(), None);
+                }
+                if let Some(Some(value)) = memo.get(j) {
+                    return value.clone();
+                }
+                let value = scope[j].1.letters_in(atoms, aliases, j, memo);
+                if let Some(slot) = memo.get_mut(j) {
+                    *slot = Some(value.clone());
+                }
+                value
+            }
+            Label::Not(l) => l.letters_in(atoms, aliases, visible, memo).not(),
+            Label::And(l, r) => {
+                let l = l.letters_in(atoms, aliases, visible, memo);
+                l.and(&r.letters_in(atoms, aliases, visible, memo))
+            }
+            Label::Or(l, r) => {
+                let l = l.letters_in(atoms, aliases, visible, memo);
+                l.or(&r.letters_in(atoms, aliases, visible, memo))
             }
         })
     }

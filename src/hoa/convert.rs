@@ -19,7 +19,7 @@
 //! refused by name.
 
 use super::{AccCond, HoaAutomaton};
-use crate::automaton::{Dfa, Nfa, MAX_ATOMS};
+use crate::automaton::{Dfa, Letters, Limits, Nfa, MAX_ATOMS};
 use crate::error::{Error, ErrorKind, Result};
 
 /// How to read an automaton's acceptance over finite words.
@@ -72,13 +72,13 @@ fn inf_sets(c: &AccCond) -> Option<Vec<u32>> {
     }
 }
 
-/// A HOA automaton as explicit edges: (source, letters, target, marks).
+/// A HOA automaton with symbolic edges: (source, letters, target, marks).
 struct Explicit {
     atoms: usize,
     states: usize,
     start: Vec<u32>,
     state_marks: Vec<Vec<u32>>,
-    edges: Vec<(u32, Vec<bool>, u32, Vec<u32>)>,
+    edges: Vec<(u32, Letters, u32, Vec<u32>)>,
 }
 
 fn explicit(aut: &HoaAutomaton) -> Result<Explicit> {
@@ -86,10 +86,9 @@ fn explicit(aut: &HoaAutomaton) -> Result<Explicit> {
     if atoms > MAX_ATOMS {
         return Err(refuse(
             aut,
-            format!("{atoms} atomic propositions; tlc reads at most {MAX_ATOMS}"),
+            format!("{atoms} atomic propositions; tlc reads at most {MAX_ATOMS} (one bit of a 64-bit letter each)"),
         ));
     }
-    let letters = 1usize << atoms;
     let states = aut.states.map(|n| n as usize).unwrap_or(0).max(
         aut.body
             .iter()
@@ -117,9 +116,8 @@ fn explicit(aut: &HoaAutomaton) -> Result<Explicit> {
             state_marks[s.id as usize] = m.clone();
         }
         for (k, e) in s.edges.iter().enumerate() {
-            let label = aut.edge_label(s, k);
-            let set: Vec<bool> = (0..letters as u64).map(|l| label.eval(l, &aut.aliases)).collect();
-            edges.push((s.id, set, e.targets[0], e.marks.clone().unwrap_or_default()));
+            let letters = aut.edge_label(s, k).letters(atoms, &aut.aliases);
+            edges.push((s.id, letters, e.targets[0], e.marks.clone().unwrap_or_default()));
         }
     }
     Ok(Explicit { atoms, states, start, state_marks, edges })
@@ -148,11 +146,15 @@ pub fn to_dfa(aut: &HoaAutomaton, reading: Reading, max_states: usize) -> Result
     let x = explicit(aut)?;
     let sets = inf_sets(&aut.acceptance);
     let finite_shape = finite_shape(aut);
-    let deterministic = x.start.len() == 1
-        && (0..x.states as u32).all(|q| {
-            let out: Vec<&Vec<bool>> = x.edges.iter().filter(|e| e.0 == q).map(|e| &e.1).collect();
-            (0..1usize << x.atoms).all(|l| out.iter().filter(|s| s[l]).count() <= 1)
-        });
+    let deterministic = x.start.len() == 1 && {
+        let mut seen = vec![Letters::none(x.atoms); x.states];
+        x.edges.iter().all(|(f, l, _, _)| {
+            let s = &mut seen[*f as usize];
+            let disjoint = !s.intersects(l);
+            *s = s.or(l);
+            disjoint
+        })
+    };
     match reading {
         Reading::Finite => {
             if !finite_shape {
@@ -191,158 +193,167 @@ fn finite(x: &Explicit, max_states: usize) -> Result<Dfa> {
         initial: x.start.clone(),
         edges: x.edges.iter().map(|(f, s, t, _)| (*f, s.clone(), *t)).collect(),
     };
-    nfa.determinize(max_states)
+    nfa.determinize(&Limits::new(max_states))
 }
 
-/// States on a cycle of the graph restricted to `keep` edges.
-fn on_cycles(states: usize, edges: &[(u32, u32)]) -> Vec<bool> {
-    // q is on a cycle iff q reaches itself in one or more steps
-    let mut succ = vec![Vec::new(); states];
+/// The strongly connected components of a graph (Tarjan's algorithm, iteratively): each
+/// state's component number, and whether the component has a cycle (more than one state, or a
+/// self-loop).
+fn components(states: usize, edges: &[(u32, u32)]) -> (Vec<u32>, Vec<bool>) {
+    let mut succ: Vec<Vec<u32>> = vec![Vec::new(); states];
     for &(f, t) in edges {
-        succ[f as usize].push(t as usize);
+        succ[f as usize].push(t);
     }
-    (0..states)
-        .map(|q| {
-            let mut seen = vec![false; states];
-            let mut stack: Vec<usize> = succ[q].clone();
-            while let Some(s) = stack.pop() {
-                if s == q {
-                    return true;
+    const NONE: u32 = u32::MAX;
+    let mut index = vec![NONE; states];
+    let mut low = vec![0u32; states];
+    let mut on_stack = vec![false; states];
+    let mut stack: Vec<u32> = Vec::new();
+    let mut component = vec![NONE; states];
+    let mut cyclic: Vec<bool> = Vec::new();
+    let mut next_index = 0u32;
+    for root in 0..states as u32 {
+        if index[root as usize] != NONE {
+            continue;
+        }
+        let mut call: Vec<(u32, usize)> = vec![(root, 0)];
+        index[root as usize] = next_index;
+        low[root as usize] = next_index;
+        next_index += 1;
+        stack.push(root);
+        on_stack[root as usize] = true;
+        while let Some(&mut (v, ref mut k)) = call.last_mut() {
+            if let Some(&w) = succ[v as usize].get(*k) {
+                *k += 1;
+                if index[w as usize] == NONE {
+                    index[w as usize] = next_index;
+                    low[w as usize] = next_index;
+                    next_index += 1;
+                    stack.push(w);
+                    on_stack[w as usize] = true;
+                    call.push((w, 0));
+                } else if on_stack[w as usize] {
+                    low[v as usize] = low[v as usize].min(index[w as usize]);
                 }
-                if !seen[s] {
-                    seen[s] = true;
-                    stack.extend(&succ[s]);
-                }
+                continue;
             }
-            false
-        })
-        .collect()
+            call.pop();
+            if let Some(&(parent, _)) = call.last() {
+                low[parent as usize] = low[parent as usize].min(low[v as usize]);
+            }
+            if low[v as usize] == index[v as usize] {
+                let c = cyclic.len() as u32;
+                let mut size = 0;
+                loop {
+                    let w = stack.pop().expect("v is on the stack");
+                    on_stack[w as usize] = false;
+                    component[w as usize] = c;
+                    size += 1;
+                    if w == v {
+                        break;
+                    }
+                }
+                cyclic.push(size > 1 || succ[v as usize].contains(&v));
+            }
+        }
+    }
+    (component, cyclic)
 }
 
 fn buchi(aut: &HoaAutomaton, x: &Explicit, sets: &[u32]) -> Result<Dfa> {
     let n = x.states;
-    let letters = 1usize << x.atoms;
-    let mut delta: Vec<Option<(u32, Vec<u32>)>> = vec![None; n * letters];
-    for (f, s, t, marks) in &x.edges {
-        for l in (0..letters).filter(|&l| s[l]) {
-            delta[*f as usize * letters + l] = Some((*t, marks.clone()));
-        }
-    }
-    let in_set = |q: usize, l: usize, i: u32| -> bool {
-        x.state_marks[q].contains(&i)
-            || delta[q * letters + l].as_ref().is_some_and(|(_, m)| m.contains(&i))
+    let in_set = |e: &(u32, Letters, u32, Vec<u32>), i: u32| -> bool {
+        x.state_marks[e.0 as usize].contains(&i) || e.3.contains(&i)
     };
     // bad: incomplete states, and states on a cycle that avoids some acceptance set
-    let mut bad: Vec<bool> =
-        (0..n).map(|q| (0..letters).any(|l| delta[q * letters + l].is_none())).collect();
+    let mut covered = vec![Letters::none(x.atoms); n];
+    for (f, l, _, _) in &x.edges {
+        covered[*f as usize] = covered[*f as usize].or(l);
+    }
+    let mut bad: Vec<bool> = covered.iter().map(|c| !c.is_all()).collect();
     let graph = |avoid: Option<u32>| -> Vec<(u32, u32)> {
-        let mut e = Vec::new();
-        for q in 0..n {
-            for l in 0..letters {
-                if let Some((t, _)) = &delta[q * letters + l] {
-                    if avoid.is_none_or(|i| !in_set(q, l, i)) {
-                        e.push((q as u32, *t));
-                    }
-                }
-            }
-        }
-        e
+        x.edges.iter().filter(|e| avoid.is_none_or(|i| !in_set(e, i))).map(|e| (e.0, e.2)).collect()
     };
     for &i in sets {
-        for (q, c) in on_cycles(n, &graph(Some(i))).into_iter().enumerate() {
-            bad[q] |= c;
+        let (component, cyclic) = components(n, &graph(Some(i)));
+        for q in 0..n {
+            bad[q] |= cyclic[component[q] as usize];
         }
     }
-    // universal: no bad state reachable
+    // universal: no bad state reachable (backwards from the bad states)
     let all = graph(None);
-    let reach = |from: usize| -> Vec<bool> {
-        let mut seen = vec![false; n];
-        let mut stack = vec![from];
-        seen[from] = true;
-        while let Some(s) = stack.pop() {
-            for &(f, t) in &all {
-                if f as usize == s && !seen[t as usize] {
-                    seen[t as usize] = true;
-                    stack.push(t as usize);
-                }
+    let mut pred: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for &(f, t) in &all {
+        pred[t as usize].push(f);
+    }
+    let mut reaches_bad = bad.clone();
+    let mut stack: Vec<u32> = (0..n as u32).filter(|&q| bad[q as usize]).collect();
+    while let Some(q) = stack.pop() {
+        for &p in &pred[q as usize] {
+            if !reaches_bad[p as usize] {
+                reaches_bad[p as usize] = true;
+                stack.push(p);
             }
         }
-        seen
-    };
-    let universal: Vec<bool> =
-        (0..n).map(|q| reach(q).iter().enumerate().all(|(s, &r)| !r || !bad[s])).collect();
+    }
+    let universal: Vec<bool> = reaches_bad.iter().map(|&r| !r).collect();
     // co-safe: no accepting cycle among non-universal states (every set met on one cycle)
     let inner: Vec<(u32, u32)> = all
         .iter()
         .copied()
         .filter(|&(f, t)| !universal[f as usize] && !universal[t as usize])
         .collect();
-    let mut components: Vec<Vec<usize>> = Vec::new();
-    let cyc = on_cycles(n, &inner);
-    let mut assigned = vec![false; n];
-    for q in (0..n).filter(|&q| cyc[q]) {
-        if assigned[q] {
+    let (component, cyclic) = components(n, &inner);
+    let mut meets: Vec<Vec<u32>> = vec![Vec::new(); cyclic.len()];
+    for e in &x.edges {
+        let (f, t) = (e.0 as usize, e.2 as usize);
+        if universal[f] || universal[t] || component[f] != component[t] {
             continue;
         }
-        // the strongly connected component of q in `inner`
-        let fwd = reach_in(n, &inner, q);
-        let back: Vec<(u32, u32)> = inner.iter().map(|&(f, t)| (t, f)).collect();
-        let bwd = reach_in(n, &back, q);
-        let comp: Vec<usize> = (0..n).filter(|&s| fwd[s] && bwd[s]).collect();
-        for &s in &comp {
-            assigned[s] = true;
+        for &i in sets {
+            if in_set(e, i) && !meets[component[f] as usize].contains(&i) {
+                meets[component[f] as usize].push(i);
+            }
         }
-        components.push(comp);
     }
-    for comp in &components {
-        let meets = |i: u32| {
-            comp.iter().any(|&q| {
-                (0..letters).any(|l| {
-                    delta[q * letters + l]
-                        .as_ref()
-                        .is_some_and(|(t, _)| comp.contains(&(*t as usize)))
-                        && in_set(q, l, i)
-                })
-            })
-        };
-        if sets.iter().all(|&i| meets(i)) {
+    for (c, met) in meets.iter().enumerate() {
+        if cyclic[c] && sets.iter().all(|i| met.contains(i)) {
             return Err(refuse(aut, "its language is not co-safe: an accepting cycle never reaches a state from which every continuation is accepted".into()));
         }
     }
     // the good-prefix DFA: universal states final and absorbing, missing transitions reject
     let sink = n as u32;
-    let mut table = Vec::with_capacity((n + 1) * letters);
     let start = x.start[0];
     // renumber so that the start state is 0
-    let order: Vec<u32> =
-        std::iter::once(start).chain((0..=n as u32).filter(|&q| q != start)).collect();
-    let index =
-        |q: u32| order.iter().position(|&o| o == q).expect("every state is numbered") as u32;
-    for &q in &order {
-        for l in 0..letters {
-            let t = if q == sink || universal.get(q as usize).copied().unwrap_or(false) {
-                q
-            } else {
-                delta[q as usize * letters + l].as_ref().map_or(sink, |(t, _)| *t)
-            };
-            table.push(index(t));
+    let index = |q: u32| -> u32 {
+        if q == start {
+            0
+        } else if q < start {
+            q + 1
+        } else {
+            q
+        }
+    };
+    let mut out: Vec<Vec<(u32, Letters)>> = vec![Vec::new(); n + 1];
+    for (f, l, t, _) in &x.edges {
+        if !universal[*f as usize] {
+            out[index(*f) as usize].push((index(*t), l.clone()));
         }
     }
-    let accepting = order.iter().map(|&q| q != sink && universal[q as usize]).collect();
-    Ok(Dfa::new(x.atoms, table, accepting))
-}
-
-fn reach_in(n: usize, edges: &[(u32, u32)], from: usize) -> Vec<bool> {
-    let mut seen = vec![false; n];
-    seen[from] = true;
-    let mut stack = vec![from];
-    while let Some(s) = stack.pop() {
-        for &(f, t) in edges {
-            if f as usize == s && !seen[t as usize] {
-                seen[t as usize] = true;
-                stack.push(t as usize);
-            }
+    for q in 0..=n as u32 {
+        let row = &mut out[index(q) as usize];
+        if q == sink || universal[q as usize] {
+            row.push((index(q), Letters::all(x.atoms)));
+            continue;
+        }
+        let missing = covered[q as usize].not();
+        if !missing.is_empty() {
+            row.push((index(sink), missing));
         }
     }
-    seen
+    let mut accepting = vec![false; n + 1];
+    for q in 0..n as u32 {
+        accepting[index(q) as usize] = universal[q as usize];
+    }
+    Ok(Dfa::new(x.atoms, out, accepting))
 }

@@ -28,13 +28,9 @@ use rustc_hash::FxHashMap;
 
 use super::env::{Env, StepEnd};
 use crate::artifact::Artifact;
-use crate::automaton::{task_order, Guard, TaskAutomaton};
+use crate::automaton::{task_order, Component, Guard, Letters, Successors, TaskAutomaton, Wire};
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, PredId, Predicate};
-
-/// The most predicates beneath a hierarchy's root for the dense term (its guards are built
-/// from truth tables over them).
-pub const MAX_DENSE_PREDICATES: usize = 16;
 
 /// The most automaton-state tuples for which dense guards are kept in a table (else a map).
 const MAX_DENSE_TABLE: u64 = 1 << 16;
@@ -198,18 +194,6 @@ impl<E: Env> Mdp<E> {
                 artifact.tasks[root].name
             )));
         };
-        let leaf_preds = order[..order.len() - 1]
-            .iter()
-            .flat_map(|&t| tasks[t].atoms.iter())
-            .filter(|a| matches!(a, Atom::Pred(_)))
-            .collect::<std::collections::BTreeSet<_>>()
-            .len();
-        if hierarchical && leaf_preds > MAX_DENSE_PREDICATES {
-            return Err(too_large(format!(
-                "the sub-tasks of `{}` read {leaf_preds} predicates; the hierarchical reward's dense term supports at most {MAX_DENSE_PREDICATES}",
-                artifact.tasks[root].name
-            )));
-        }
         let n = order.len();
         let cache = match env.state_count() {
             Some(c)
@@ -386,7 +370,7 @@ impl<E: Env> Mdp<E> {
     fn move_automata(&mut self) {
         for i in 0..self.order.len() {
             let task = &self.tasks[self.order[i]];
-            let mut letter = 0u32;
+            let mut letter = 0u64;
             for (bit, atom) in task.atoms.iter().enumerate() {
                 let on = match *atom {
                     Atom::Pred(p) => self.holds[p.index()],
@@ -395,9 +379,9 @@ impl<E: Env> Mdp<E> {
                         self.tasks[c.index()].automaton.is_accepting(self.states[j])
                     }
                 };
-                letter |= u32::from(on) << bit;
+                letter |= u64::from(on) << bit;
             }
-            self.states[i] = task.automaton.dfa().step(self.states[i], letter);
+            self.states[i] = task.automaton.step(self.states[i], letter);
         }
     }
 
@@ -580,31 +564,38 @@ impl<E: Env> Mdp<E> {
             .collect();
         preds.sort_unstable();
         preds.dedup();
-        let mut next = states.to_vec();
-        let accepts: Vec<bool> = (0..1u32 << preds.len())
-            .map(|l| {
-                for &i in &members {
-                    let task = &self.tasks[self.order[i]];
-                    let mut letter = 0u32;
-                    for (bit, atom) in task.atoms.iter().enumerate() {
-                        let on = match atom {
+        // the sub-hierarchy's components, each reading predicates or earlier members
+        let slot = |t: usize| members.iter().position(|&i| self.order[i] == t);
+        let components: Vec<Component> = members
+            .iter()
+            .map(|&i| {
+                let task = &self.tasks[self.order[i]];
+                Component {
+                    dfa: task.automaton.dfa(),
+                    inputs: task
+                        .atoms
+                        .iter()
+                        .map(|a| match a {
                             Atom::Pred(p) => {
-                                l >> preds.binary_search(p).expect("collected") & 1 == 1
+                                Wire::Letter(preds.binary_search(p).expect("collected"))
                             }
-                            Atom::Task(c) => self.tasks[c.index()]
-                                .automaton
-                                .is_accepting(next[self.position[c.index()]]),
-                        };
-                        letter |= u32::from(on) << bit;
-                    }
-                    next[i] = task.automaton.dfa().step(states[i], letter);
+                            Atom::Task(c) => Wire::Accepting(slot(c.index()).expect("below C")),
+                        })
+                        .collect(),
                 }
-                let trapped = children
-                    .iter()
-                    .any(|&c| self.tasks[c].automaton.trap() == Some(next[self.position[c]]));
-                !trapped && members.iter().any(|&i| next[i] != states[i])
             })
             .collect();
+        let current: Vec<u32> = members.iter().map(|&i| states[i]).collect();
+        let mut accepts = Letters::none(preds.len());
+        for (letters, next) in Successors::new(&components, preds.len()).of(&current) {
+            let trapped = children.iter().any(|&c| {
+                let k = slot(c).expect("children are members");
+                self.tasks[c].automaton.trap() == Some(next[k])
+            });
+            if !trapped && next != current {
+                accepts = accepts.or(&letters);
+            }
+        }
         DenseGuard { preds, guard: Guard::from_letters(&accepts) }
     }
 }
@@ -640,12 +631,12 @@ pub fn guard_rho(
 fn distances(task: &TaskAutomaton) -> Vec<u32> {
     let a = &task.automaton;
     let n = a.len();
-    let letters: Vec<u32> =
+    let letters: Vec<u64> =
         std::iter::once(0).chain((0..task.atoms.len()).map(|i| 1 << i)).collect();
     let mut preds: Vec<Vec<u32>> = vec![Vec::new(); n];
     for q in 0..n as u32 {
         for &l in &letters {
-            let to = a.dfa().step(q, l);
+            let to = a.step(q, l);
             if to != q {
                 preds[to as usize].push(q);
             }

@@ -4,8 +4,9 @@
 use std::io::Write;
 
 use tlc::artifact::Artifact;
-use tlc::automaton::{omega_difference, shortest_difference, Alphabet, Dfa};
+use tlc::automaton::{flatten, omega_difference, shortest_difference, Alphabet, Dfa, Limits};
 use tlc::hoa::{parse_hoa, resolve, to_dfa, Reading};
+use tlc::logic::Atom;
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::EquivArgs;
@@ -71,7 +72,7 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
         }
         let (names, nfa) = tlc::lomap::from_lomap(&source)?;
         return Ok(Language {
-            dfa: nfa.determinize(max_states)?,
+            dfa: nfa.determinize(&Limits::new(max_states))?,
             names,
             label: path.to_string(),
             omega: false,
@@ -80,10 +81,29 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
     let art = Artifact::from_json(&source)?;
     let t = art.select_task(task)?;
     let task = &art.tasks[t.index()];
+    let label = format!("{path}#{}", task.name);
+    if task.automaton.atoms.iter().any(|a| matches!(a, Atom::Task(_))) {
+        // a hierarchy reads its children's acceptance, not free inputs: compare its flat
+        // equivalent over predicates
+        let automata: Vec<_> = art.tasks.iter().map(|t| t.automaton.clone()).collect();
+        let flat = flatten(&automata, t.index(), max_states)?;
+        let names = flat
+            .atoms
+            .iter()
+            .map(|a| match a {
+                Atom::Pred(p) => art.preds[p.index()]
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("({})", art.pred_texts[p.index()])),
+                Atom::Task(_) => unreachable!("a flat composition reads predicates"),
+            })
+            .collect();
+        return Ok(Language { dfa: flat.automaton.dfa().clone(), names, label, omega: false });
+    }
     Ok(Language {
         dfa: task.automaton.automaton.dfa().clone(),
         names: task.atom_names.clone(),
-        label: format!("{path}#{}", task.name),
+        label,
         omega: false,
     })
 }
@@ -114,7 +134,7 @@ fn accepter<'a>(
     a: &'a Language,
     b: &'a Language,
     alphabet: &Alphabet,
-    word: &[u32],
+    word: &[u64],
 ) -> (&'a str, &'a str) {
     let a_accepts = a.dfa.is_accepting(a.dfa.run(word.iter().map(|&l| alphabet.restrict(0, l))));
     if a_accepts {

@@ -29,7 +29,7 @@ pub fn hoa(args: &ExportArgs) -> Result<Outcome> {
 pub fn lomap(args: &ExportArgs) -> Result<Outcome> {
     let art = artifact(&args.input, &args.set, args.bound.max_states)?;
     let task = &art.tasks[art.select_task(args.task.as_deref())?.index()];
-    let value = tlc::lomap::to_lomap(&task.name, &task.automaton.automaton, &task.atom_names);
+    let value = tlc::lomap::to_lomap(&task.name, &task.automaton.automaton, &task.atom_names)?;
     let mut text = serde_json::to_string_pretty(&value).expect("JSON values serialize");
     text.push('\n');
     write_output(&args.output, &text)?;
@@ -39,7 +39,7 @@ pub fn lomap(args: &ExportArgs) -> Result<Outcome> {
 pub fn reward_machine(args: &ExportArgs) -> Result<Outcome> {
     let art = artifact(&args.input, &args.set, args.bound.max_states)?;
     let task = &art.tasks[art.select_task(args.task.as_deref())?.index()];
-    let text = tlc::reward_machine::to_reward_machine(&task.automaton.automaton, &task.atom_names);
+    let text = tlc::reward_machine::to_reward_machine(&task.automaton.automaton, &task.atom_names)?;
     write_output(&args.output, &text)?;
     Ok(Outcome::Yes)
 }

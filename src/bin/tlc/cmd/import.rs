@@ -38,7 +38,11 @@ pub fn run(args: &ImportArgs) -> Result<Outcome> {
             .collect::<Result<_>>()?
     } else {
         let (names, nfa) = tlc::lomap::from_lomap(&source)?;
-        vec![("lomap".to_string(), names, Automaton::new(&nfa.determinize(args.bound.max_states)?))]
+        vec![(
+            "lomap".to_string(),
+            names,
+            Automaton::new(&nfa.determinize(&tlc::automaton::Limits::new(args.bound.max_states))?),
+        )]
     };
     let artifact = Artifact::imported(source.name(), source.text(), automata);
     write_output(&args.output, &artifact.to_json())?;

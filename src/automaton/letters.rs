@@ -1,0 +1,394 @@
+//! Sets of letters as binary decision diagrams.
+//!
+//! A letter is a valuation of an automaton's atoms, written as a `u64` whose bit i is atom i
+//! (so an automaton reads at most [`MAX_ATOMS`](super::MAX_ATOMS) atoms). A [`Letters`] is a set
+//! of letters as a reduced ordered BDD of `biodivine-lib-bdd` whose variable i is atom i: the
+//! cost of every operation follows the size of the diagram, never the 2^atoms letters.
+//!
+//! Every diagram here is kept in one canonical layout (the nodes in post-order of a depth-first
+//! walk from the root that takes the high edge first, which is the layout `biodivine-lib-bdd`'s
+//! Boolean operations produce), so two sets are equal exactly when their diagrams are equal, and
+//! sets can be hashed. Diagrams built here node by node go through [`Builder`], which lays them
+//! out that way.
+
+use biodivine_lib_bdd::{Bdd, BddNode, BddPointer, BddVariable};
+use rustc_hash::FxHashMap;
+
+/// A set of letters over a fixed number of atoms.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Letters(Bdd);
+
+/// Where [`Letters::substitute`] sends an atom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Input {
+    /// Atom j of the result.
+    Atom(usize),
+    /// A constant.
+    Const(bool),
+}
+
+impl Letters {
+    /// Every letter over `atoms` atoms.
+    pub fn all(atoms: usize) -> Letters {
+        Letters(Builder::new(vars(atoms)).finish(ONE))
+    }
+
+    /// No letter.
+    pub fn none(atoms: usize) -> Letters {
+        Letters(Builder::new(vars(atoms)).finish(ZERO))
+    }
+
+    /// The letters where atom `i` is `positive`.
+    pub fn literal(atoms: usize, i: usize, positive: bool) -> Letters {
+        Letters::cube(atoms, 1 << i, if positive { 1 << i } else { 0 })
+    }
+
+    /// The letters where the atoms in `care` have the values of `value`.
+    pub fn cube(atoms: usize, care: u64, value: u64) -> Letters {
+        let mut b = Builder::new(vars(atoms));
+        let mut root = ONE;
+        for i in (0..atoms).rev().filter(|i| care >> i & 1 == 1) {
+            root = if value >> i & 1 == 1 {
+                b.mk(i as u16, ZERO, root)
+            } else {
+                b.mk(i as u16, root, ZERO)
+            };
+        }
+        Letters(b.finish(root))
+    }
+
+    /// The letters `f` holds on, by enumeration (for small alphabets and tests).
+    pub fn from_fn(atoms: usize, f: impl Fn(u64) -> bool) -> Letters {
+        assert!(atoms <= 20, "enumerates 2^atoms letters");
+        let mut b = Builder::new(vars(atoms));
+        // level by level, bottom-up: the diagram of each subcube
+        let mut level: Vec<u32> =
+            (0..1u64 << atoms).map(|l| if f(l) { ONE } else { ZERO }).collect();
+        for i in (0..atoms).rev() {
+            // entries are indexed by atoms 0..=i; pair them on atom i, the deepest left
+            let stride = 1usize << i;
+            level =
+                (0..stride).map(|low| b.mk(i as u16, level[low], level[low + stride])).collect();
+        }
+        Letters(b.finish(level[0]))
+    }
+
+    /// The number of atoms.
+    pub fn atoms(&self) -> usize {
+        usize::from(self.0.num_vars())
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_false()
+    }
+
+    /// Whether the set holds every letter.
+    pub fn is_all(&self) -> bool {
+        self.0.is_true()
+    }
+
+    /// The intersection.
+    pub fn and(&self, other: &Letters) -> Letters {
+        if self.is_all() || other.is_empty() {
+            return other.clone();
+        }
+        if other.is_all() || self.is_empty() {
+            return self.clone();
+        }
+        Letters(self.0.and(&other.0))
+    }
+
+    /// The union.
+    pub fn or(&self, other: &Letters) -> Letters {
+        if self.is_empty() || other.is_all() {
+            return other.clone();
+        }
+        if other.is_empty() || self.is_all() {
+            return self.clone();
+        }
+        Letters(self.0.or(&other.0))
+    }
+
+    /// The letters of `self` not in `other`.
+    pub fn minus(&self, other: &Letters) -> Letters {
+        if other.is_empty() || self.is_empty() {
+            return self.clone();
+        }
+        Letters(self.0.and_not(&other.0))
+    }
+
+    /// The complement.
+    pub fn not(&self) -> Letters {
+        Letters(self.0.not())
+    }
+
+    /// Whether the two sets share a letter.
+    pub fn intersects(&self, other: &Letters) -> bool {
+        !self.and(other).is_empty()
+    }
+
+    /// Whether every letter of `self` is in `other`.
+    pub fn is_subset(&self, other: &Letters) -> bool {
+        self.minus(other).is_empty()
+    }
+
+    /// Whether the set holds `letter`.
+    pub fn contains(&self, letter: u64) -> bool {
+        let bdd = &self.0;
+        let mut p = bdd.root_pointer();
+        while !p.is_terminal() {
+            let v = bdd.var_of(p).to_index();
+            p = if letter >> v & 1 == 1 { bdd.high_link_of(p) } else { bdd.low_link_of(p) };
+        }
+        p.is_one()
+    }
+
+    /// The smallest letter of the set, as a number (atom 0 is the least significant bit).
+    pub fn min_letter(&self) -> Option<u64> {
+        let bdd = &self.0;
+        let mut best: Vec<Option<u64>> = Vec::with_capacity(bdd.size());
+        for p in bdd.pointers() {
+            let value = if p.is_zero() {
+                None
+            } else if p.is_one() {
+                Some(0)
+            } else {
+                let v = bdd.var_of(p).to_index();
+                let lo = best[bdd.low_link_of(p).to_index()];
+                let hi = best[bdd.high_link_of(p).to_index()].map(|h| h | 1 << v);
+                match (lo, hi) {
+                    (Some(a), Some(b)) => Some(a.min(b)),
+                    (a, b) => a.or(b),
+                }
+            };
+            best.push(value);
+        }
+        best[bdd.root_pointer().to_index()]
+    }
+
+    /// The number of letters in the set.
+    pub fn count(&self) -> u128 {
+        let bdd = &self.0;
+        let n = self.atoms() as u32;
+        let level =
+            |p: BddPointer| if p.is_terminal() { n } else { bdd.var_of(p).to_index() as u32 };
+        let mut count: Vec<u128> = Vec::with_capacity(bdd.size());
+        for p in bdd.pointers() {
+            let c = if p.is_zero() {
+                0
+            } else if p.is_one() {
+                1
+            } else {
+                let v = level(p);
+                let (lo, hi) = (bdd.low_link_of(p), bdd.high_link_of(p));
+                (count[lo.to_index()] << (level(lo) - v - 1))
+                    + (count[hi.to_index()] << (level(hi) - v - 1))
+            };
+            count.push(c);
+        }
+        let root = bdd.root_pointer();
+        count[root.to_index()] << level(root)
+    }
+
+    /// Whether every letter of the cube (`care`, `value`) is in the set.
+    pub fn contains_cube(&self, care: u64, value: u64) -> bool {
+        let bdd = &self.0;
+        let mut memo: FxHashMap<u32, bool> = FxHashMap::default();
+        fn walk(
+            bdd: &Bdd,
+            p: BddPointer,
+            care: u64,
+            value: u64,
+            memo: &mut FxHashMap<u32, bool>,
+        ) -> bool {
+            if p.is_terminal() {
+                return p.is_one();
+            }
+            if let Some(&r) = memo.get(&(p.to_index() as u32)) {
+                return r;
+            }
+            let v = bdd.var_of(p).to_index();
+            let (lo, hi) = (bdd.low_link_of(p), bdd.high_link_of(p));
+            let r = if care >> v & 1 == 1 {
+                walk(bdd, if value >> v & 1 == 1 { hi } else { lo }, care, value, memo)
+            } else {
+                walk(bdd, lo, care, value, memo) && walk(bdd, hi, care, value, memo)
+            };
+            memo.insert(p.to_index() as u32, r);
+            r
+        }
+        walk(bdd, bdd.root_pointer(), care, value, &mut memo)
+    }
+
+    /// The set over `atoms` atoms of the letters whose image is in `self`, where atom i of
+    /// `self` reads `input(i)` (an atom of the result, or a constant).
+    pub fn substitute(&self, atoms: usize, input: impl Fn(usize) -> Input) -> Letters {
+        let bdd = &self.0;
+        let mut image: Vec<Letters> = Vec::with_capacity(bdd.size());
+        for p in bdd.pointers() {
+            let l = if p.is_zero() {
+                Letters::none(atoms)
+            } else if p.is_one() {
+                Letters::all(atoms)
+            } else {
+                let lo = &image[bdd.low_link_of(p).to_index()];
+                let hi = &image[bdd.high_link_of(p).to_index()];
+                match input(bdd.var_of(p).to_index()) {
+                    Input::Const(true) => hi.clone(),
+                    Input::Const(false) => lo.clone(),
+                    Input::Atom(j) => {
+                        let x = Letters::literal(atoms, j, true);
+                        x.and(hi).or(&x.not().and(lo))
+                    }
+                }
+            };
+            image.push(l);
+        }
+        image.pop().expect("a diagram has a root")
+    }
+
+    /// The diagram.
+    pub(crate) fn bdd(&self) -> &Bdd {
+        &self.0
+    }
+
+    /// A set from a diagram over `atoms` variables.
+    pub(crate) fn from_bdd(bdd: Bdd) -> Letters {
+        Letters(bdd)
+    }
+}
+
+fn vars(atoms: usize) -> u16 {
+    u16::try_from(atoms).expect("at most 64 atoms")
+}
+
+/// The index of the `false` terminal in a [`Builder`].
+pub(crate) const ZERO: u32 = 0;
+/// The index of the `true` terminal in a [`Builder`].
+pub(crate) const ONE: u32 = 1;
+
+/// Builds reduced diagrams node by node (hash-consed), then lays them out canonically.
+pub(crate) struct Builder {
+    num_vars: u16,
+    nodes: Vec<(u16, u32, u32)>,
+    unique: FxHashMap<(u16, u32, u32), u32>,
+}
+
+impl Builder {
+    /// A builder of diagrams over `num_vars` variables.
+    pub(crate) fn new(num_vars: u16) -> Builder {
+        Builder {
+            num_vars,
+            nodes: vec![(num_vars, 0, 0), (num_vars, 1, 1)],
+            unique: FxHashMap::default(),
+        }
+    }
+
+    /// The node `var ? hi : lo` (children below `var` in the order).
+    pub(crate) fn mk(&mut self, var: u16, lo: u32, hi: u32) -> u32 {
+        if lo == hi {
+            return lo;
+        }
+        debug_assert!(self.nodes[lo as usize].0 > var && self.nodes[hi as usize].0 > var);
+        let next = self.nodes.len() as u32;
+        *self.unique.entry((var, lo, hi)).or_insert_with(|| {
+            self.nodes.push((var, lo, hi));
+            next
+        })
+    }
+
+    /// The diagram rooted at `root`.
+    pub(crate) fn finish(&self, root: u32) -> Bdd {
+        copy_canonical(self.num_vars, root, |p| self.nodes[p as usize])
+    }
+}
+
+/// The sub-diagram of `bdd` rooted at `root`, laid out canonically, over `num_vars` variables.
+pub(crate) fn sub_diagram(bdd: &Bdd, root: BddPointer, num_vars: u16) -> Bdd {
+    copy_canonical(num_vars, root.to_index() as u32, |p| {
+        let p = BddPointer::from_index(p as usize);
+        (
+            bdd.var_of(p).to_index() as u16,
+            bdd.low_link_of(p).to_index() as u32,
+            bdd.high_link_of(p).to_index() as u32,
+        )
+    })
+}
+
+/// Copies the diagram below `root` (`node(p)` gives `(var, low, high)`; 0 and 1 are the
+/// terminals) in post-order, high edge first.
+fn copy_canonical(num_vars: u16, root: u32, node: impl Fn(u32) -> (u16, u32, u32)) -> Bdd {
+    let zero = BddNode::mk_zero(num_vars);
+    let one = BddNode::mk_one(num_vars);
+    if root == ZERO {
+        return Bdd::from_nodes(&[zero]).expect("the false diagram");
+    }
+    let mut out = vec![zero, one];
+    let mut index: FxHashMap<u32, u32> = FxHashMap::default();
+    index.insert(ZERO, 0);
+    index.insert(ONE, 1);
+    let mut stack = vec![(root, false)];
+    while let Some((p, expanded)) = stack.pop() {
+        if index.contains_key(&p) {
+            continue;
+        }
+        let (var, lo, hi) = node(p);
+        if expanded {
+            let n = BddNode::mk_node(
+                BddVariable::from_index(var as usize),
+                BddPointer::from_index(index[&lo] as usize),
+                BddPointer::from_index(index[&hi] as usize),
+            );
+            index.insert(p, out.len() as u32);
+            out.push(n);
+        } else {
+            stack.push((p, true));
+            // popped first: the high edge is walked first
+            stack.push((lo, false));
+            stack.push((hi, false));
+        }
+    }
+    Bdd::from_nodes(&out).expect("a well-formed diagram")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_sets_have_equal_diagrams() {
+        let n = 5;
+        let f = |l: u64| (l & 1 == 1 && l & 4 == 0) || (l >> 3 & 3 == 2) || l == 7;
+        let direct = Letters::from_fn(n, f);
+        let mut built = Letters::none(n);
+        for l in 0..32 {
+            if f(l) {
+                built = built.or(&Letters::cube(n, 31, l));
+            }
+        }
+        assert_eq!(direct, built);
+        let via_not = direct.not().not();
+        assert_eq!(via_not, direct);
+        let sub = direct.substitute(n, Input::Atom);
+        assert_eq!(sub, direct);
+        for l in 0..32 {
+            assert_eq!(direct.contains(l), f(l), "letter {l}");
+        }
+        assert_eq!(direct.count(), (0..32).filter(|&l| f(l)).count() as u128);
+        assert_eq!(direct.min_letter(), (0..32).find(|&l| f(l)));
+    }
+
+    #[test]
+    fn counts_and_cubes_over_64_atoms() {
+        let all = Letters::all(64);
+        assert_eq!(all.count(), 1u128 << 64);
+        let c = Letters::cube(64, 1 << 63 | 1, 1 << 63);
+        assert_eq!(c.count(), 1u128 << 62);
+        assert_eq!(c.min_letter(), Some(1 << 63));
+        assert!(c.contains(1 << 63 | 6));
+        assert!(!c.contains(1 << 63 | 1));
+        assert!(c.contains_cube(1 << 63 | 3, 1 << 63 | 2));
+        assert!(!all.not().contains(0));
+    }
+}
