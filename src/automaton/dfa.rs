@@ -37,19 +37,12 @@ impl Dfa {
         let out: Vec<Vec<(u32, Letters)>> = out
             .into_iter()
             .map(|edges| {
-                let mut merged: Vec<(u32, Letters)> = Vec::with_capacity(edges.len());
-                for (t, l) in edges {
-                    assert!(t < n, "targets exist");
-                    if l.is_empty() {
-                        continue;
-                    }
-                    match merged.iter_mut().find(|(u, _)| *u == t) {
-                        Some((_, m)) => *m = m.or(&l),
-                        None => merged.push((t, l)),
-                    }
-                }
-                merged.sort_unstable_by_key(|&(t, _)| t);
-                merged
+                assert!(edges.iter().all(|&(t, _)| t < n), "targets exist");
+                let mut merged = merge_classes(
+                    edges.into_iter().filter(|(_, l)| !l.is_empty()).map(|(t, l)| (l, t)).collect(),
+                );
+                merged.sort_unstable_by_key(|&(_, t)| t);
+                merged.into_iter().map(|(l, t)| (t, l)).collect()
             })
             .collect();
         let dfa = Dfa { atoms, out, accepting };
@@ -172,17 +165,15 @@ impl Dfa {
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
-            let mut by_block: Vec<(u32, Letters)> = Vec::new();
-            for (t, l) in &self.out[s as usize] {
-                let b = block_of[*t as usize];
-                match by_block.iter_mut().find(|(c, _)| *c == b) {
-                    Some((_, m)) => *m = m.or(l),
-                    None => by_block.push((b, l.clone())),
-                }
-            }
+            let by_block = merge_classes(
+                self.out[s as usize]
+                    .iter()
+                    .map(|(t, l)| (l.clone(), block_of[*t as usize]))
+                    .collect(),
+            );
             let mut keyed: Vec<(u64, u32, Letters)> = by_block
                 .into_iter()
-                .map(|(b, l)| (l.min_letter().expect("edges are not empty"), b, l))
+                .map(|(l, b)| (l.min_letter().expect("edges are not empty"), b, l))
                 .collect();
             keyed.sort_unstable_by_key(|&(m, _, _)| m);
             let mut edges = Vec::with_capacity(keyed.len());

@@ -127,6 +127,9 @@ impl Guard {
         if letters.is_empty() {
             return Guard { cubes: Vec::new() };
         }
+        if let Some((care, value)) = letters.as_cube() {
+            return Guard { cubes: vec![Cube::new(care, value)] };
+        }
         let mut memo = HashMap::new();
         let mut cubes = match primes(letters, &mut memo) {
             Some(primes) => {

@@ -167,6 +167,27 @@ impl Letters {
         best[bdd.root_pointer().to_index()]
     }
 
+    /// The set as one cube (care, value), if it is one (the empty set is not).
+    pub fn as_cube(&self) -> Option<(u64, u64)> {
+        let bdd = &self.0;
+        let (mut care, mut value) = (0u64, 0u64);
+        let mut p = bdd.root_pointer();
+        while !p.is_terminal() {
+            let v = bdd.var_of(p).to_index();
+            let (lo, hi) = (bdd.low_link_of(p), bdd.high_link_of(p));
+            care |= 1 << v;
+            if lo.is_zero() {
+                value |= 1 << v;
+                p = hi;
+            } else if hi.is_zero() {
+                p = lo;
+            } else {
+                return None;
+            }
+        }
+        p.is_one().then_some((care, value))
+    }
+
     /// The number of letters in the set.
     pub fn count(&self) -> u128 {
         let bdd = &self.0;

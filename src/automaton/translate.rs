@@ -48,6 +48,10 @@ use crate::logic::{Atom, Formula, Node};
 /// The most BDD variables of a translation (atoms and obligations together).
 const MAX_VARIABLES: u16 = u16::MAX - 2;
 
+/// Implications are looked for between the first this many obligations (each new one is
+/// compared with those before it).
+const MAX_IMPLICATION_CHECKS: usize = 2000;
+
 /// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised,
 /// within `limits`.
 pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<Dfa> {
@@ -63,6 +67,7 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
         let expansion = t.expand_state(&states[i].clone())?;
         let mut edges = Vec::new();
         for (letters, next) in t.classes(&expansion) {
+            let next = t.simplify(next);
             let next = t.drop_exists(next);
             let id = match ids.get(&next) {
                 Some(&id) => id,
@@ -99,6 +104,17 @@ struct Translator {
     ids: FxHashMap<Obligation, u32>,
     expansions: Vec<Option<Bdd>>,
     exists: u32,
+    /// The letters where atom i is false (entry 2i) and true (2i + 1).
+    atom_letters: Vec<Letters>,
+    /// Each obligation's direct implications (obligations it implies), by syntactic rules.
+    implies: Vec<Vec<u32>>,
+    /// Memo of the syntactic implication check, by the formulas' addresses (every formula it
+    /// sees is kept alive by an obligation).
+    implication_memo: FxHashMap<(usize, usize), bool>,
+    /// Obligations by the address of their formula, before the structural lookup.
+    by_addr: FxHashMap<usize, u32>,
+    /// Formulas whose addresses key `by_addr`.
+    keep_alive: Vec<Formula>,
 }
 
 impl Translator {
@@ -110,6 +126,13 @@ impl Translator {
             ids: FxHashMap::default(),
             expansions: Vec::new(),
             exists: 0,
+            atom_letters: (0..atoms.len())
+                .flat_map(|i| [false, true].map(|v| Letters::literal(atoms.len(), i, v)))
+                .collect(),
+            implies: Vec::new(),
+            implication_memo: FxHashMap::default(),
+            by_addr: FxHashMap::default(),
+            keep_alive: Vec::new(),
         };
         t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
         t
@@ -132,8 +155,134 @@ impl Translator {
         }
         self.obligations.push(o.clone());
         self.expansions.push(None);
+        self.implies.push(Vec::new());
+        if let Obligation::Formula(f) = &o {
+            if k as usize <= MAX_IMPLICATION_CHECKS && !matches!(f.node(), Node::Exists) {
+                for i in 0..k {
+                    let Obligation::Formula(g) = self.obligations[i as usize].clone() else {
+                        continue;
+                    };
+                    if i == self.exists {
+                        continue;
+                    }
+                    if self.syntactically_implies(f, &g) {
+                        self.implies[k as usize].push(i);
+                    }
+                    if self.syntactically_implies(&g, f) {
+                        self.implies[i as usize].push(k);
+                    }
+                }
+            }
+        }
         self.ids.insert(o, k);
         Ok(k)
+    }
+
+    /// Whether f implies g at every position, by sound syntactic rules (Spot's, in part).
+    fn syntactically_implies(&mut self, f: &Formula, g: &Formula) -> bool {
+        if f == g {
+            return true;
+        }
+        let key = (f.addr(), g.addr());
+        if let Some(&r) = self.implication_memo.get(&key) {
+            return r;
+        }
+        let r = self.implies_by_rules(f, g);
+        self.implication_memo.insert(key, r);
+        r
+    }
+
+    fn implies_by_rules(&mut self, f: &Formula, g: &Formula) -> bool {
+        match g.node() {
+            Node::True => return true,
+            Node::Or(gs) if gs.iter().any(|h| self.syntactically_implies(f, h)) => return true,
+            Node::And(gs) if gs.iter().all(|h| self.syntactically_implies(f, h)) => return true,
+            Node::Eventually(h) if self.syntactically_implies(f, h) => return true,
+            Node::Until(_, b) if self.syntactically_implies(f, b) => return true,
+            _ => {}
+        }
+        match (f.node(), g.node()) {
+            (Node::False, _) => true,
+            (Node::And(fs), _) => fs.iter().any(|h| self.syntactically_implies(h, g)),
+            (Node::Or(fs), _) => fs.iter().all(|h| self.syntactically_implies(h, g)),
+            // F h ⇒ F k when h ⇒ F k
+            (Node::Eventually(h), Node::Eventually(_)) => self.syntactically_implies(h, g),
+            (Node::Until(a, b), _) => {
+                let pairwise = match g.node() {
+                    Node::Until(c, d) => {
+                        self.syntactically_implies(a, c) && self.syntactically_implies(b, d)
+                    }
+                    _ => false,
+                };
+                // a U b ⇒ F k when b ⇒ F k; and a U b holds a or b now
+                pairwise
+                    || (matches!(g.node(), Node::Eventually(_)) && self.syntactically_implies(b, g))
+                    || (self.syntactically_implies(a, g) && self.syntactically_implies(b, g))
+            }
+            (Node::Next(h), Node::Next(k)) => self.syntactically_implies(h, k),
+            (Node::Next(h), Node::Eventually(_)) => self.syntactically_implies(h, g),
+            _ => false,
+        }
+    }
+
+    /// A state simplified by the implications between its obligations (o ⇒ o'): o is dropped
+    /// where it stands in a disjunction with o' (the state does not depend on o once o'
+    /// holds), and o' where it stands in a conjunction with o (the state does not depend on o'
+    /// once o fails), until neither applies. On the assignments real trajectories give (where an
+    /// obligation holds, all it implies holds too) nothing changes, so the result means the
+    /// same: `F (a & F b) | F b` becomes `F b`, `a U (b U c) | b U c` becomes `a U (b U c)`.
+    fn simplify(&self, mut state: Bdd) -> Bdd {
+        'again: loop {
+            let mut support: Vec<u32> = state
+                .support_set()
+                .into_iter()
+                .map(|v| (v.to_index() - self.atoms) as u32)
+                .collect();
+            if support.len() < 2 {
+                return state;
+            }
+            support.sort_unstable();
+            for &a in &support {
+                for &b in &self.implies[a as usize] {
+                    if support.binary_search(&b).is_err() {
+                        continue;
+                    }
+                    let (va, vb) = (self.var(a), self.var(b));
+                    let s01 = restrict(&state, &[(va, false), (vb, true)]);
+                    if restrict(&state, &[(va, true), (vb, true)]) == s01 {
+                        state = restrict(&state, &[(va, false)]);
+                        continue 'again;
+                    }
+                    if restrict(&state, &[(va, false), (vb, false)]) == s01 {
+                        state = restrict(&state, &[(vb, true)]);
+                        continue 'again;
+                    }
+                }
+            }
+            return state;
+        }
+    }
+
+    /// The BDD variable of obligation k.
+    fn var(&self, k: u32) -> BddVariable {
+        BddVariable::from_index(self.atoms + k as usize)
+    }
+
+    /// An expansion whose successor states are each [simplified](Self::simplify).
+    fn simplify_successors(&self, expansion: Bdd) -> Bdd {
+        let classes = self.classes(&expansion);
+        let mut changed = false;
+        let mut acc = self.constant(false);
+        for (class, next) in classes {
+            let simple = self.simplify(next.clone());
+            changed |= simple != next;
+            acc = acc.or(&self.in_universe(&class).and(&simple));
+        }
+        if changed {
+            acc
+        } else {
+            expansion
+        }
     }
 
     fn literal(&self, var: usize, positive: bool) -> Bdd {
@@ -170,10 +319,25 @@ impl Translator {
                 acc
             }
             _ => {
-                let k = self.intern(Obligation::Formula(f.clone()))?;
+                let k = self.intern_formula(f)?;
                 self.obligation(k)
             }
         })
+    }
+
+    fn intern_formula(&mut self, f: &Formula) -> Result<u32> {
+        if let Some(&k) = self.by_addr.get(&f.addr()) {
+            return Ok(k);
+        }
+        let k = self.intern(Obligation::Formula(f.clone()))?;
+        if let Obligation::Formula(g) = &self.obligations[k as usize] {
+            // keyed by the stored formula's address, and by this one's (kept alive below)
+            let stored = g.addr();
+            self.by_addr.insert(stored, k);
+        }
+        self.keep_alive.push(f.clone());
+        self.by_addr.insert(f.addr(), k);
+        Ok(k)
     }
 
     /// What a formula must meet from the next position on: `exists` for `true`.
@@ -204,7 +368,7 @@ impl Translator {
                 acc
             }
             _ => {
-                let k = self.intern(Obligation::Formula(f.clone()))?;
+                let k = self.intern_formula(f)?;
                 self.expand(k)?
             }
         })
@@ -261,6 +425,7 @@ impl Translator {
                 }
             },
         };
+        let e = self.simplify_successors(e);
         self.expansions[k as usize] = Some(e.clone());
         Ok(e)
     }
@@ -287,47 +452,45 @@ impl Translator {
     }
 
     /// The letter classes of an expansion, each with its successor state: the diagram cut
-    /// where the atoms end.
+    /// where the atoms end. The letters that reach each node are pushed from the root down, so
+    /// each node of the atoms' part is visited once.
     fn classes(&self, expansion: &Bdd) -> Vec<(Letters, Bdd)> {
         let n = self.atoms;
         let is_atom = |p: BddPointer| !p.is_terminal() && expansion.var_of(p).to_index() < n;
-        let mut cuts: Vec<BddPointer> = Vec::new();
-        let mut seen = rustc_hash::FxHashSet::default();
         let root = expansion.root_pointer();
-        if is_atom(root) {
-            for p in expansion.pointers().filter(|&p| is_atom(p)) {
-                for c in [expansion.low_link_of(p), expansion.high_link_of(p)] {
-                    if !is_atom(c) && seen.insert(c) {
-                        cuts.push(c);
-                    }
-                }
+        if !is_atom(root) {
+            return vec![(Letters::all(n), sub_diagram(expansion, root, MAX_VARIABLES))];
+        }
+        // children come before their parents in the diagram's layout
+        let mut reach: Vec<Option<Letters>> = vec![None; expansion.size()];
+        reach[root.to_index()] = Some(Letters::all(n));
+        let mut cuts: Vec<BddPointer> = Vec::new();
+        for p in expansion.pointers().rev() {
+            if !is_atom(p) {
+                continue;
             }
-        } else {
-            cuts.push(root);
+            let Some(here) = reach[p.to_index()].take() else { continue };
+            let v = expansion.var_of(p).to_index();
+            for (child, positive) in
+                [(expansion.high_link_of(p), true), (expansion.low_link_of(p), false)]
+            {
+                let part = here.and(&self.atom_letters[2 * v + usize::from(positive)]);
+                let slot = &mut reach[child.to_index()];
+                *slot = Some(match slot.take() {
+                    Some(l) => l.or(&part),
+                    None => {
+                        if !is_atom(child) {
+                            cuts.push(child);
+                        }
+                        part
+                    }
+                });
+            }
         }
         cuts.into_iter()
-            .map(|cut| {
-                let mut b = Builder::new(n as u16);
-                let mut image: FxHashMap<usize, u32> = FxHashMap::default();
-                let mut root_image = if cut == root { ONE } else { ZERO };
-                for p in expansion.pointers().filter(|&p| is_atom(p)) {
-                    let child = |c: BddPointer, image: &FxHashMap<usize, u32>| {
-                        if c == cut {
-                            ONE
-                        } else if is_atom(c) {
-                            image[&c.to_index()]
-                        } else {
-                            ZERO
-                        }
-                    };
-                    let lo = child(expansion.low_link_of(p), &image);
-                    let hi = child(expansion.high_link_of(p), &image);
-                    let node = b.mk(expansion.var_of(p).to_index() as u16, lo, hi);
-                    image.insert(p.to_index(), node);
-                    root_image = node;
-                }
-                let letters = Letters::from_bdd(b.finish(root_image));
-                (letters, sub_diagram(expansion, cut, MAX_VARIABLES))
+            .map(|c| {
+                let letters = reach[c.to_index()].take().expect("reached");
+                (letters, sub_diagram(expansion, c, MAX_VARIABLES))
             })
             .collect()
     }
@@ -369,4 +532,10 @@ impl Translator {
         }
         sub_diagram(&with, with.root_pointer(), MAX_VARIABLES)
     }
+}
+
+/// `bdd` with the given variables fixed, laid out canonically.
+fn restrict(bdd: &Bdd, values: &[(BddVariable, bool)]) -> Bdd {
+    let r = bdd.restrict(values);
+    sub_diagram(&r, r.root_pointer(), MAX_VARIABLES)
 }

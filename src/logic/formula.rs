@@ -96,6 +96,12 @@ impl Formula {
         Formula(Arc::new(node))
     }
 
+    /// The address of the shared node: an identity for memo tables whose keys stay alive
+    /// (structurally equal formulas built apart have different addresses).
+    pub fn addr(&self) -> usize {
+        Arc::as_ptr(&self.0) as usize
+    }
+
     /// The shape of the formula.
     pub fn node(&self) -> &Node {
         &self.0
