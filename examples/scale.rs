@@ -34,7 +34,7 @@ fn main() {
 
     println!("| family | n | states | edges | tlc (s) | ltlf2dfa+MONA (s) | Spot LTLf (s) |");
     println!("|---|---|---|---|---|---|---|");
-    let families: Vec<(&str, Vec<usize>, fn(usize) -> String)> = vec![
+    let families: Vec<Family> = vec![
         ("conj-F", (4..=20).collect(), conj_f),
         ("sequence", vec![4, 8, 12, 16, 24, 32, 48, 64], sequence),
         ("until-chain", vec![4, 8, 12, 16, 24, 32, 48, 64], until_chain),
@@ -89,6 +89,9 @@ fn main() {
     particle_flat(root);
     corpus(root);
 }
+
+/// A family of formulas: its name, the sizes to try, and the formula of each size.
+type Family = (&'static str, Vec<usize>, fn(usize) -> String);
 
 fn peer_cell(present: bool, t: Option<f64>, budget: f64) -> String {
     match (present, t) {
