@@ -65,3 +65,13 @@ pub fn load_formula(source: &Arc<Source>) -> Result<logic::Spec> {
     let ast = syntax::parse_formula(source)?;
     logic::lower_formula(&ast, source)
 }
+
+/// Parses a bare formula in Spot's syntax (see [`syntax::spot`]) and lowers it as
+/// [`load_formula`] does; `x` says how Spot's plain `X` is read.
+pub fn load_spot_formula(
+    source: &Arc<Source>,
+    x: syntax::spot::NextReading,
+) -> Result<logic::Spec> {
+    let ast = syntax::spot::parse_spot(source, x)?;
+    logic::lower_formula(&ast, source)
+}

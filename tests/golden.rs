@@ -1,11 +1,13 @@
 //! Golden diagnostics: every input under `fixtures/errors/` must be rejected, and its rendered
 //! error must equal the `.err` file beside it byte for byte. `.tl` files are specs, `.ltl` files
-//! bare formulas, `.csv` files trajectories read for `fixtures/specs/grid.tl`.
+//! bare formulas, `.spot` bare formulas in Spot's syntax (`.spotweak`: with Spot's `X` read as
+//! the weak next), `.csv` files trajectories read for `fixtures/specs/grid.tl`.
 //! `TLC_BLESS=1 cargo test --test golden` rewrites the `.err` files (review the diff).
 
 use std::path::{Path, PathBuf};
 
 use tlc::eval::{bind_vars, Trace};
+use tlc::syntax::spot::NextReading;
 
 mod common;
 use tlc::span::Source;
@@ -21,6 +23,8 @@ fn reject(path: &Path) -> tlc::Error {
     let result = match path.extension().and_then(|e| e.to_str()) {
         Some("tl") => tlc::load_spec(&src, &[]).map(drop),
         Some("ltl") => tlc::load_formula(&src).map(drop),
+        Some("spot") => tlc::load_spot_formula(&src, NextReading::Strong).map(drop),
+        Some("spotweak") => tlc::load_spot_formula(&src, NextReading::Weak).map(drop),
         Some("csv") => {
             let grid = std::fs::read_to_string(fixtures().join("specs/grid.tl")).unwrap();
             let spec = tlc::load_spec(&Source::new("grid.tl", grid), &[]).unwrap();

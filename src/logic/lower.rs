@@ -446,6 +446,20 @@ impl<'a> Lowerer<'a> {
             if let Some(&id) = self.free_props.get(&name.name) {
                 return Ok(Atom::Pred(id));
             }
+            if let Some(spot) = spot_juxtaposition(&name.name) {
+                return Err(Error::at(
+                    ErrorKind::UnknownName,
+                    format!("`{}` reads as Spot's juxtaposed operators", name.name),
+                    self.source,
+                    name.span,
+                    "not taken as a free proposition",
+                )
+                .with_help(format!(
+                    "did you mean {spot}? write --syntax spot for Spot's syntax; a proposition \
+                     with this name must be declared in a spec file (`pred {} = ...;`)",
+                    name.name
+                )));
+            }
             let var = self.var_id(name);
             self.preds.push(Predicate {
                 name: Some(name.name.clone()),
@@ -479,11 +493,18 @@ impl<'a> Lowerer<'a> {
                 .with_note(entry.span, "declared here")
                 .with_help(help))
             }
-            None => Err(self.unknown(
-                name,
-                &[Sort::Pred, Sort::Task],
-                "`pred NAME = ...;` or `task NAME = ...;`",
-            )),
+            None => match spot_juxtaposition(&name.name) {
+                Some(spot) => Err(self.unknown(name, &[], "").with_help(format!(
+                    "did you mean {spot}? write --syntax spot for Spot's syntax, or declare \
+                         `{}` as a predicate or task",
+                    name.name
+                ))),
+                None => Err(self.unknown(
+                    name,
+                    &[Sort::Pred, Sort::Task],
+                    "`pred NAME = ...;` or `task NAME = ...;`",
+                )),
+            },
         }
     }
 
@@ -609,6 +630,20 @@ impl<'a> Lowerer<'a> {
             ))
         }
     }
+}
+
+/// How Spot would read `name` if it starts with operator capitals glued to an atom: `Fc` is
+/// `F c`, `XFa` is `X F a`, `GFa` is `G F a` (Spot's lexer lets a name start with `F`, `G` or
+/// `X` only before a digit; `U`, `W`, `R`, `M` start names). `None` for other names.
+pub fn spot_juxtaposition(name: &str) -> Option<String> {
+    let run = name.find(|c: char| !"FXG".contains(c)).unwrap_or(name.len());
+    let rest = &name[run..];
+    if run == 0 || !rest.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        return None;
+    }
+    let mut out: Vec<String> = name[..run].chars().map(|c| c.to_string()).collect();
+    out.push(rest.to_string());
+    Some(out.join(" "))
 }
 
 fn op_name_unary(op: UnaryOp) -> (&'static str, &'static str) {

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 pub use expr::{arith, ArithOp, CmpOp, Expr, Func, Predicate};
 pub use formula::{Atom, Formula, Literal, Node, PredId, TaskId, VarId};
-pub use lower::{lower_formula, lower_spec, parse_override, Overrides};
+pub use lower::{lower_formula, lower_spec, parse_override, spot_juxtaposition, Overrides};
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::span::{Source, Span};

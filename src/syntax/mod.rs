@@ -3,6 +3,7 @@
 pub mod ast;
 pub mod lex;
 mod parse;
+pub mod spot;
 
 pub use ast::*;
 pub use parse::{parse_formula, parse_spec, FUNCTIONS, NEST_LIMIT};

@@ -285,6 +285,9 @@ pub struct SpecInput {
     pub formula: Option<String>,
 
     #[command(flatten)]
+    pub syntax: SyntaxArgs,
+
+    #[command(flatten)]
     pub set: SpecArgs,
 }
 
@@ -354,6 +357,9 @@ pub struct CheckArgs {
     pub task: Option<String>,
 
     #[command(flatten)]
+    pub syntax: SyntaxArgs,
+
+    #[command(flatten)]
     pub spec: SpecArgs,
 
     /// ρ_max, the robustness of `true`.
@@ -366,6 +372,55 @@ pub struct CheckArgs {
 
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// How a bare formula (`-e`) is written.
+#[derive(Debug, Args)]
+pub struct SyntaxArgs {
+    /// The syntax of `-e FORMULA`: tlc's own, or Spot's (`GFa`, `X[!]`, `W R M`, `xor`, ...).
+    #[arg(long, value_enum, default_value_t = SyntaxArg::Tlc)]
+    pub syntax: SyntaxArg,
+
+    /// With `--syntax spot`, how Spot's plain `X` is read: `strong` (Spot's `X` over infinite
+    /// words, judged on good prefixes: tlc's `X`) or `weak` (Spot's LTLf `X`, true at the last
+    /// state; accepted only where co-safe, under a negation).
+    #[arg(long, value_enum, default_value_t = SpotXArg::Strong)]
+    pub spot_x: SpotXArg,
+}
+
+/// Formula syntaxes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SyntaxArg {
+    /// tlc's syntax (grammar/tl.ebnf).
+    Tlc,
+    /// Spot's LTL syntax.
+    Spot,
+}
+
+/// Readings of Spot's plain `X`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpotXArg {
+    /// tlc's strong next (Spot's `X` on infinite words).
+    Strong,
+    /// Spot's LTLf weak next.
+    Weak,
+}
+
+impl SyntaxArgs {
+    /// Parses and lowers the bare formula `text` in this syntax.
+    pub fn load(&self, text: &str) -> tlc::Result<tlc::logic::Spec> {
+        let source = tlc::span::Source::new("<formula>", text);
+        match self.syntax {
+            SyntaxArg::Tlc => tlc::load_formula(&source),
+            SyntaxArg::Spot => tlc::load_spot_formula(
+                &source,
+                match self.spot_x {
+                    SpotXArg::Strong => tlc::syntax::spot::NextReading::Strong,
+                    SpotXArg::Weak => tlc::syntax::spot::NextReading::Weak,
+                },
+            ),
+        }
+    }
 }
 
 /// Options shared by the subcommands that read a spec.

@@ -6,7 +6,6 @@ use std::io::Write;
 use tlc::artifact::Artifact;
 use tlc::automaton::Monitor;
 use tlc::eval::{evaluate, Settings, Trace};
-use tlc::span::Source;
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::CheckArgs;
@@ -27,7 +26,7 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
                     "--set needs a spec file; a bare formula has no constants",
                 ));
             }
-            let spec = tlc::load_formula(&Source::new("<formula>", formula.as_str()))?;
+            let spec = args.syntax.load(formula)?;
             let artifact = Artifact::compile(&spec, &[], spec.root()?, false, max)?;
             (Ok(spec), artifact, trace)
         }

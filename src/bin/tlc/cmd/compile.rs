@@ -1,7 +1,6 @@
 //! `tlc compile`: spec to artifact.
 
 use tlc::artifact::Artifact;
-use tlc::span::Source;
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::CompileArgs;
@@ -18,7 +17,7 @@ pub fn run(args: &CompileArgs) -> Result<Outcome> {
                     "--set needs a spec file; a bare formula has no constants",
                 ));
             }
-            tlc::load_formula(&Source::new("<formula>", f.as_str()))?
+            args.input.syntax.load(f)?
         }
         (None, Some(path)) => tlc::load_spec(&read_source(path)?, &overrides)?,
         _ => unreachable!("clap requires exactly one of SPEC and -e"),
