@@ -1,34 +1,89 @@
-//! Reward machines in the text format of the reward_machines project (Toro Icarte et al.): the
-//! initial state, the list of terminal states, then one `(u1, u2, 'dnf', ConstantRewardFunction(r))`
-//! per edge. That project evaluates each line with Python's `eval` (so a trailing `# comment` is
-//! allowed), splits a DNF on `|` and `&` without trimming, and reads the true propositions as a
-//! string of one-character names.
+//! Reward machines in the text format of the reward_machines project (Toro Icarte et al.), as
+//! its `RewardMachine` class reads them: the initial state, the list of terminal states, then
+//! one `(u1, u2, 'dnf', ConstantRewardFunction(r))` per line. That class evaluates each line
+//! with Python's `eval` (so a trailing `# comment` is allowed), skips lines out of terminal
+//! states, sends every terminal state to one state `-1` (so two lines from one state into two
+//! terminal states overwrite each other), keeps one line per (u1, u2) pair (a second one
+//! overwrites the first), and, on a letter that no line out of the current state matches, goes
+//! to `-1` with reward 0. Reaching `-1` ends the episode (`done`). Its `evaluate_dnf` splits on
+//! `|` and `&` without trimming and tests a name by membership in the string of true
+//! propositions, so names are single characters.
 //!
-//! So tlc writes DNFs without spaces (`a&!b|c`, `True`), and names atoms with one character: if
-//! every atom name already is one distinct ASCII letter it is kept, otherwise atom i becomes the
-//! i-th letter (`a`, `b`, ...) and the first line's comment lists the mapping
-//! (`0 # initial state; atoms: a = r11, b = r12`). The reward is 1 on an edge that enters the
-//! accepting state and 0 elsewhere. The terminal states are the accepting state and the trap;
-//! no edge leaves a terminal state.
+//! So tlc writes:
+//!
+//! - DNFs without spaces (`a&!b|c`, `True`), atoms named with one character: if every atom name
+//!   already is one distinct ASCII letter it is kept, otherwise atom i becomes the i-th of
+//!   `a`..`z`, `A`..`Z`, and the first line's comment lists the mapping
+//!   (`0 # initial state; atoms: a = r11, b = r12`);
+//! - one terminal state, the accepting one; every line into it pays 1, every other line 0;
+//! - **no line into the trap**: a letter that leads to tlc's trap falls off the machine, which
+//!   the class answers with `done` and reward 0. That is the class's own convention for
+//!   failure, it ends the episode as tlc's `end_on_trap` does, and it keeps `-1` meaning "the
+//!   task is decided". (A non-terminal sink with a `True` self-loop paying 0 would also agree
+//!   on every verdict, but lets an episode run on in a state from which nothing can be earned.)
+//! - the class cannot start in a terminal state (it raises `KeyError: 0`). tlc's compiled
+//!   automata never start in an accepting state (a trajectory has at least one state: `true` is
+//!   a state 0 whose one line, `True`, enters the accepting state paying 1); an artifact whose
+//!   initial state accepts is written the same way, a state 0 whose `True` line enters the
+//!   terminal state 1 paying 1, so the first step is accepted as in `tlc check`;
+//! - an automaton whose language is empty (its initial state is the trap) as a state 0 with one
+//!   line `(0,0,'False',...)`, which no letter matches: the first step falls off, done, reward 0.
+//!
+//! An automaton whose accepting states are not absorbing (a finite-word DFA imported from HOA)
+//! cannot be written: the class ends the episode at a terminal state.
 
-use crate::automaton::{Automaton, GuardSyntax, MAX_ATOMS};
+use std::collections::BTreeMap;
 
-/// The one-character names of the atoms, and whether they differ from `names`.
-pub fn letters(names: &[String]) -> (Vec<String>, bool) {
+use crate::automaton::{Automaton, GuardSyntax};
+use crate::error::{Error, ErrorKind, Result};
+
+/// The one-character names available: `a`..`z`, then `A`..`Z`.
+const SHORT_NAMES: &str = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+
+/// The one-character names of the atoms, and whether they differ from `names`. More atoms than
+/// one-character names is an error.
+pub fn letters(names: &[String]) -> Result<(Vec<String>, bool)> {
     let single = names.iter().all(|n| n.len() == 1 && n.chars().all(|c| c.is_ascii_alphabetic()));
     let mut distinct = names.to_vec();
     distinct.sort();
     distinct.dedup();
     if single && distinct.len() == names.len() {
-        return (names.to_vec(), false);
+        return Ok((names.to_vec(), false));
     }
-    debug_assert!(names.len() <= MAX_ATOMS && MAX_ATOMS <= 26);
-    ((0..names.len()).map(|i| ((b'a' + i as u8) as char).to_string()).collect(), true)
+    if names.len() > SHORT_NAMES.len() {
+        return Err(Error::new(
+            ErrorKind::Usage,
+            format!(
+                "{} atoms; a reward machine names each with one character, at most {}",
+                names.len(),
+                SHORT_NAMES.len()
+            ),
+        ));
+    }
+    Ok((SHORT_NAMES.chars().take(names.len()).map(|c| c.to_string()).collect(), true))
 }
 
-/// The automaton as a reward machine.
-pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> String {
-    let (short, mapped) = letters(names);
+/// The automaton as a reward machine; see the module documentation for the conventions.
+pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> Result<String> {
+    let (short, mapped) = letters(names)?;
+    let accepting: Vec<u32> =
+        (0..automaton.len() as u32).filter(|&q| automaton.is_accepting(q)).collect();
+    if let Some(e) = automaton
+        .edges()
+        .iter()
+        .find(|e| automaton.is_accepting(e.from) && !automaton.is_accepting(e.to))
+    {
+        return Err(Error::new(
+            ErrorKind::Usage,
+            format!(
+                "state {} accepts but has an edge to state {}, which does not; a reward \
+                 machine ends the episode at its terminal state, so its accepting states must \
+                 be absorbing",
+                e.from, e.to
+            ),
+        )
+        .with_help("compile the task with tlc: its accepting state is absorbing"));
+    }
     let mut out = String::from("0 # initial state");
     if mapped {
         let pairs: Vec<String> =
@@ -36,19 +91,38 @@ pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> String {
         out.push_str(&format!("; atoms: {}", pairs.join(", ")));
     }
     out.push('\n');
-    let terminal: Vec<u32> = (0..automaton.len() as u32)
-        .filter(|&q| automaton.is_accepting(q) || automaton.trap() == Some(q))
-        .collect();
-    let list: Vec<String> = terminal.iter().map(u32::to_string).collect();
-    out.push_str(&format!("[{}] # terminal states\n", list.join(", ")));
-    for e in automaton.edges().iter().filter(|e| !terminal.contains(&e.from)) {
-        let reward = u8::from(automaton.is_accepting(e.to));
+    if automaton.is_accepting(0) {
+        out.push_str("[1] # terminal states (the initial state accepts: any first step does)\n");
+        out.push_str("(0,1,'True',ConstantRewardFunction(1))\n");
+        return Ok(out);
+    }
+    if automaton.trap() == Some(0) || accepting.is_empty() {
+        out.push_str("[] # terminal states (the language is empty: every first step falls off)\n");
+        out.push_str("(0,0,'False',ConstantRewardFunction(0))\n");
+        return Ok(out);
+    }
+    let terminal = accepting[0];
+    out.push_str(&format!(
+        "[{terminal}] # terminal states: the accepting one; a letter with no line falls off (trap)\n"
+    ));
+    // one line per (source, target), every accepting target merged into one
+    let mut lines: BTreeMap<(u32, u32), Vec<String>> = BTreeMap::new();
+    for e in automaton.edges() {
+        if automaton.is_accepting(e.from) || automaton.trap() == Some(e.to) {
+            continue;
+        }
+        let to = if automaton.is_accepting(e.to) { terminal } else { e.to };
+        lines
+            .entry((e.from, to))
+            .or_default()
+            .push(e.guard.write(&short, &GuardSyntax::REWARD_MACHINE));
+    }
+    for ((from, to), dnfs) in lines {
+        let reward = u8::from(to == terminal);
         out.push_str(&format!(
-            "({},{},'{}',ConstantRewardFunction({reward}))\n",
-            e.from,
-            e.to,
-            e.guard.write(&short, &GuardSyntax::REWARD_MACHINE)
+            "({from},{to},'{}',ConstantRewardFunction({reward}))\n",
+            dnfs.join("|")
         ));
     }
-    out
+    Ok(out)
 }

@@ -291,6 +291,55 @@ fn equiv_of_flat_compositions_and_lomap_files() {
     assert!(text(&out.stderr).contains("the artifact has no task `nope`"));
 }
 
+/// `tlc equiv` across the styles: specs, formulas in Spot's and tlc's syntax, Lomap YAML and
+/// JSON, HOA, artifacts, all in one command line.
+#[test]
+fn equiv_across_styles() {
+    let (fsa, yaml, json, hoa) = (tmp("x.json"), tmp("x.yaml"), tmp("x.lomap.json"), tmp("x.hoa"));
+    let p = |p: &std::path::PathBuf| p.to_str().unwrap().to_string();
+    let out = tlc(&["compile", "--syntax", "spot", "-e", "F(a & XFb)", "-o", &p(&fsa)], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(tlc(&["lomap", &p(&fsa), "-o", &p(&yaml)], None).status.code(), Some(0));
+    let out = tlc(&["lomap", &p(&fsa), "--format", "json", "-o", &p(&json)], None);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(std::fs::read_to_string(&yaml).unwrap().starts_with("!Fsa\n"));
+    assert!(std::fs::read_to_string(&json).unwrap().starts_with('{'));
+    assert_eq!(tlc(&["hoa", &p(&fsa), "-o", &p(&hoa)], None).status.code(), Some(0));
+    let fsa_main = format!("{}#main", p(&fsa));
+    for (a, b) in [
+        ("spot:F(a & XFb)", fsa_main.as_str()),
+        (&p(&yaml), "tlc:F (a & X F b)"),
+        (&p(&json), &p(&yaml)),
+        (&p(&hoa), &p(&yaml)),
+        ("fixtures/specs/grid.tl#phi2", "spot:F(C & FD)"),
+    ] {
+        let out = tlc(&["equiv", a, b], None);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{a} {b}: {}{}",
+            text(&out.stdout),
+            text(&out.stderr)
+        );
+    }
+    let out = tlc(&["equiv", "spot:F(a & Fb)", &p(&yaml)], None);
+    assert_eq!(out.status.code(), Some(1), "X makes the difference");
+    assert_eq!(tlc(&["equiv", "spot:G a", &p(&yaml)], None).status.code(), Some(2));
+    let out = tlc(&["equiv", &format!("{}#0", p(&yaml)), &p(&fsa)], None);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("a Lomap file holds one automaton"));
+    // an imported Lomap YAML file is the same automaton
+    let imported = tmp("imported.json");
+    assert_eq!(tlc(&["import", &p(&yaml), "-o", &p(&imported)], None).status.code(), Some(0));
+    assert_eq!(tlc(&["equiv", &p(&imported), &fsa_main], None).status.code(), Some(0));
+    // Spot's weak X is refused outside a negation; the default reads it as strong
+    let out = tlc(&["compile", "--syntax", "spot", "--spot-x", "weak", "-e", "X a"], None);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("Spot's weak `X` is not co-safe"));
+    let out = tlc(&["check", "--syntax", "spot", "-e", "XFa", "-"], Some("a\n0\n1\n"));
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}
+
 #[test]
 fn import_and_equiv_with_spot_files() {
     let spot = "../shared/oracle/spot";

@@ -34,8 +34,9 @@ pub enum Command {
     Dot(ExportArgs),
     /// Write the automata as HOA v1 (deterministic Büchi view, readable by Spot's tools).
     Hoa(ExportArgs),
-    /// Write a task's automaton as a Lomap-style FSA (JSON).
-    Lomap(ExportArgs),
+    /// Write a task's automaton as a Lomap FSA: the YAML document Lomap's `Fsa.load` reads
+    /// (`--format json` for the same structure as JSON).
+    Lomap(LomapArgs),
     /// Write a task's automaton as a reward machine (the reward_machines project's text format).
     Rm(ExportArgs),
     /// Train an agent on an FSA-augmented MDP built from an artifact.
@@ -62,8 +63,10 @@ pub enum Command {
     Import(ImportArgs),
     /// Decide whether two automata accept the same trajectories.
     ///
-    /// Each of A and B is an artifact (`fsa.json`, the root task, or `fsa.json#TASK`), a HOA
-    /// file (`aut.hoa`, its first automaton, or `aut.hoa#N`) or a Lomap-style file. When a HOA
+    /// Each of A and B is an artifact (`fsa.json`, the root task, or `fsa.json#TASK`), a spec
+    /// (`spec.tl`, `spec.tl#TASK`), a formula (`spot:F(a & XFb)` in Spot's syntax, `tlc:F a`
+    /// in tlc's), a HOA file (`aut.hoa`, its first automaton, or `aut.hoa#N`) or a Lomap file
+    /// (YAML or JSON). When a HOA
     /// input is read as a Büchi automaton, the two are compared as automata over infinite
     /// words, and the witness is a lasso. Exit 0 when equivalent; otherwise print a shortest trajectory on which
     /// they differ (one valuation per line) and which side accepts it, and exit 1.
@@ -91,6 +94,26 @@ pub struct ExportArgs {
 
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// Arguments of `tlc lomap`.
+#[derive(Debug, Args)]
+pub struct LomapArgs {
+    #[command(flatten)]
+    pub export: ExportArgs,
+
+    /// YAML (what Lomap's loader reads) or JSON (the same structure, sets as sorted arrays).
+    #[arg(long, value_enum, default_value_t = LomapFormatArg::Yaml)]
+    pub format: LomapFormatArg,
+}
+
+/// The spellings of a Lomap file.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum LomapFormatArg {
+    /// YAML, the `!Fsa` document of Lomap's `Fsa.load`.
+    Yaml,
+    /// JSON, the same structure.
+    Json,
 }
 
 /// The environments.
@@ -238,7 +261,7 @@ impl From<ReadingArg> for tlc::hoa::Reading {
 /// Arguments of `tlc import`.
 #[derive(Debug, Args)]
 pub struct ImportArgs {
-    /// A HOA file or a Lomap-style JSON file (`-` for stdin).
+    /// A HOA file or a Lomap file, YAML or JSON (`-` for stdin).
     #[arg(value_name = "FILE")]
     pub input: String,
 
@@ -268,6 +291,10 @@ pub struct EquivArgs {
     /// The second automaton.
     #[arg(value_name = "B")]
     pub b: String,
+
+    /// How Spot's plain `X` is read in a `spot:FORMULA` operand.
+    #[arg(long, value_enum, default_value_t = SpotXArg::Strong)]
+    pub spot_x: SpotXArg,
 
     #[command(flatten)]
     pub bound: BoundArgs,

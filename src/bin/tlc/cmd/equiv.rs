@@ -8,9 +8,9 @@ use tlc::automaton::{omega_difference, shortest_difference, Alphabet, Dfa};
 use tlc::hoa::{parse_hoa, resolve, to_dfa, Reading};
 use tlc::{Error, ErrorKind, Result};
 
-use crate::args::EquivArgs;
+use crate::args::{EquivArgs, SyntaxArg, SyntaxArgs};
 use crate::cmd::import::is_hoa;
-use crate::input::read_source;
+use crate::input::{is_artifact, read_source};
 use crate::Outcome;
 
 /// A DFA over named atoms, and how to call it in messages.
@@ -22,11 +22,28 @@ struct Language {
     omega: bool,
 }
 
-/// `fsa.json`, `fsa.json#TASK`, `aut.hoa`, `aut.hoa#N`, or a Lomap-style file.
-fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
-    let (path, task) = match spec.rsplit_once('#') {
+/// One operand of `tlc equiv`, in any of the three styles:
+///
+/// - `spot:FORMULA` (Spot's syntax, `X` read as `--spot-x` says) or `tlc:FORMULA` (tlc's);
+/// - `fsa.json` or `fsa.json#TASK` (an artifact: its root, or the task), `spec.tl` or
+///   `spec.tl#TASK` (a spec, compiled);
+/// - `aut.hoa` or `aut.hoa#N` (the N-th automaton of the stream, from 0);
+/// - a Lomap file, YAML or JSON (one automaton, so no `#`).
+fn load(operand: &str, args: &EquivArgs) -> Result<Language> {
+    let (reading, max_states) = (args.reading.into(), args.bound.max_states);
+    for (prefix, syntax) in [("spot:", SyntaxArg::Spot), ("tlc:", SyntaxArg::Tlc)] {
+        if let Some(formula) = operand.strip_prefix(prefix) {
+            let syntax_args = SyntaxArgs { syntax, spot_x: args.spot_x };
+            let spec = syntax_args.load(formula)?;
+            let art = Artifact::compile(&spec, &[], spec.root()?, false, max_states)?;
+            let mut language = task_language(&art, None, operand)?;
+            language.label = operand.to_string();
+            return Ok(language);
+        }
+    }
+    let (path, task) = match operand.rsplit_once('#') {
         Some((p, t)) if !t.is_empty() => (p, Some(t)),
-        _ => (spec, None),
+        _ => (operand, None),
     };
     let source = read_source(path)?;
     if is_hoa(source.text()) {
@@ -36,7 +53,7 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
                 Error::new(
                     ErrorKind::Usage,
                     format!(
-                        "`{spec}`: after `#`, give the automaton's index in the stream (from 0)"
+                        "`{operand}`: after `#`, give the automaton's index in the stream (from 0)"
                     ),
                 )
             })?,
@@ -56,17 +73,11 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
             omega,
         });
     }
-    let value: Option<serde_json::Value> = serde_json::from_str(source.text()).ok();
-    let is_lomap =
-        value.as_ref().is_some_and(|v| v.get("graph").is_some() && v.get("format").is_none());
-    if is_lomap {
-        if task.is_some() {
+    if tlc::lomap::is_lomap(source.text()) {
+        if let Some(t) = task {
             return Err(Error::new(
                 ErrorKind::Usage,
-                format!(
-                    "`{spec}`: a Lomap file holds one automaton; drop `#{}`",
-                    task.unwrap_or_default()
-                ),
+                format!("`{operand}`: a Lomap file holds one automaton; drop `#{t}`"),
             ));
         }
         let (names, nfa) = tlc::lomap::from_lomap(&source)?;
@@ -77,7 +88,18 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
             omega: false,
         });
     }
-    let art = Artifact::from_json(&source)?;
+    let art = if is_artifact(&source) {
+        Artifact::from_json(&source)?
+    } else {
+        let spec = tlc::load_spec(&source, &[])?;
+        let root = spec.select_task(task)?;
+        Artifact::compile(&spec, &[], root, false, max_states)?
+    };
+    task_language(&art, task, path)
+}
+
+/// The language of a task of an artifact (the root by default).
+fn task_language(art: &Artifact, task: Option<&str>, path: &str) -> Result<Language> {
     let t = art.select_task(task)?;
     let task = &art.tasks[t.index()];
     Ok(Language {
@@ -89,8 +111,8 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
 }
 
 pub fn run(args: &EquivArgs, out: &mut impl Write) -> Result<Outcome> {
-    let a = load(&args.a, args.reading.into(), args.bound.max_states)?;
-    let b = load(&args.b, args.reading.into(), args.bound.max_states)?;
+    let a = load(&args.a, args)?;
+    let b = load(&args.b, args)?;
     if a.omega || b.omega {
         return omega(&a, &b, out);
     }

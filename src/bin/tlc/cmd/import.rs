@@ -1,4 +1,4 @@
-//! `tlc import`: HOA or Lomap-style automata into an artifact.
+//! `tlc import`: HOA or Lomap automata (YAML or JSON) into an artifact.
 
 use tlc::artifact::Artifact;
 use tlc::automaton::Automaton;
