@@ -23,10 +23,24 @@ struct SemanticsCase {
     formula: Option<String>,
     spec: Option<String>,
     task: Option<String>,
+    /// `"spot"` for a formula in Spot's syntax (`X` read as strong); tlc's syntax by default.
+    syntax: Option<String>,
     #[serde(default)]
     satisfy: Vec<String>,
     #[serde(default)]
     violate: Vec<String>,
+}
+
+/// A bare formula's syntax tree, in the case's syntax.
+fn formula_ast(
+    case: &SemanticsCase,
+    src: &std::sync::Arc<Source>,
+) -> tlc::Result<tlc::syntax::FormulaAst> {
+    match case.syntax.as_deref() {
+        None | Some("tlc") => tlc::syntax::parse_formula(src),
+        Some("spot") => tlc::syntax::spot::parse_spot(src, tlc::syntax::spot::NextReading::Strong),
+        Some(other) => panic!("{}: unknown syntax `{other}`", case.name),
+    }
 }
 
 /// `"x,y; 1,2; 3,4"`: header, then rows.
@@ -59,8 +73,12 @@ fn run_semantics(engine: Engine) {
             }
             _ => panic!("{}: give exactly one of `formula` and `spec`", case.name),
         };
-        let spec = if is_spec { tlc::load_spec(&src, &[]) } else { tlc::load_formula(&src) }
-            .unwrap_or_else(|e| panic!("{}: {}", case.name, e.render()));
+        let spec = if is_spec {
+            tlc::load_spec(&src, &[])
+        } else {
+            formula_ast(case, &src).and_then(|ast| tlc::logic::lower_formula(&ast, &src))
+        }
+        .unwrap_or_else(|e| panic!("{}: {}", case.name, e.render()));
         let task = spec.select_task(case.task.as_deref()).unwrap();
         let task_name = spec.task(task).name.clone();
         let expectations =
@@ -78,7 +96,7 @@ fn run_semantics(engine: Engine) {
                     reference::verdict(input, &tr, 100.0).satisfied
                 }
                 Engine::Reference => {
-                    let ast = tlc::syntax::parse_formula(&src).unwrap();
+                    let ast = formula_ast(case, &src).unwrap();
                     reference::verdict(reference::Input::Formula(&ast), &tr, 100.0).satisfied
                 }
             };
