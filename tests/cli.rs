@@ -336,6 +336,8 @@ fn equiv_across_styles() {
     let out = tlc(&["compile", "--syntax", "spot", "--spot-x", "weak", "-e", "X a"], None);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("Spot's weak `X` is not co-safe"));
+    let out = tlc(&["compile", GRID, "--syntax", "spot"], None);
+    assert_eq!(out.status.code(), Some(2), "a spec file is in tlc's syntax");
     let out = tlc(&["check", "--syntax", "spot", "-e", "XFa", "-"], Some("a\n0\n1\n"));
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }

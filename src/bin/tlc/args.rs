@@ -434,6 +434,19 @@ pub enum SpotXArg {
 }
 
 impl SyntaxArgs {
+    /// An error unless the options are the defaults: they describe `-e FORMULA`, and a spec
+    /// file is always in tlc's syntax.
+    pub fn only_with_formula(&self) -> tlc::Result<()> {
+        if self.syntax == SyntaxArg::Spot || self.spot_x == SpotXArg::Weak {
+            return Err(tlc::Error::new(
+                tlc::ErrorKind::Usage,
+                "--syntax and --spot-x apply to a bare formula (-e); a spec file is in tlc's syntax",
+            )
+            .with_help("give the formula with -e, or write it in tlc's syntax in the spec"));
+        }
+        Ok(())
+    }
+
     /// Parses and lowers the bare formula `text` in this syntax.
     pub fn load(&self, text: &str) -> tlc::Result<tlc::logic::Spec> {
         let source = tlc::span::Source::new("<formula>", text);

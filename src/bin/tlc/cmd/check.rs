@@ -31,6 +31,7 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
             (Ok(spec), artifact, trace)
         }
         (None, [input, trace]) => {
+            args.syntax.only_with_formula()?;
             let source = read_source(input)?;
             if is_artifact(&source) {
                 if !overrides.is_empty() {

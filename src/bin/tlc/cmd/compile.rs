@@ -19,7 +19,10 @@ pub fn run(args: &CompileArgs) -> Result<Outcome> {
             }
             args.input.syntax.load(f)?
         }
-        (None, Some(path)) => tlc::load_spec(&read_source(path)?, &overrides)?,
+        (None, Some(path)) => {
+            args.input.syntax.only_with_formula()?;
+            tlc::load_spec(&read_source(path)?, &overrides)?
+        }
         _ => unreachable!("clap requires exactly one of SPEC and -e"),
     };
     let root = spec.select_task(args.task.as_deref())?;
