@@ -964,3 +964,41 @@ fn reward_machine_layout() {
     let long: Vec<String> = ["r11", "b"].iter().map(|s| s.to_string()).collect();
     assert_eq!(tlc::reward_machine::letters(&long).unwrap().0, ["a", "b"]);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 1500, ..Default::default() })]
+
+    /// tlc's Lomap files, YAML or JSON, with random edits: read, or refused with an error that
+    /// renders, never a panic.
+    #[test]
+    fn the_lomap_reader_never_panics(
+        case in 0usize..40,
+        json in proptest::bool::ANY,
+        edits in proptest::collection::vec((0.0f64..1.0, 0usize..6, proptest::sample::select(vec![
+            "", ":", "- ", "!!set", "{", "}", "[", "]", "'", "\n  ", "\n", "null", "-1", "1.5",
+            "99999999999999999999", "4096", "\"", ",", "? ", "&a", "*a", "!!python/tuple [q, 1]",
+        ])), 0..6),
+    ) {
+        let case = &cases()[case % cases().len()];
+        let value = tlc::lomap::to_lomap(&case.label, &case.automaton, &case.names).unwrap();
+        let format = if json { tlc::lomap::LomapFormat::Json } else { tlc::lomap::LomapFormat::Yaml };
+        let mut text = tlc::lomap::write(&value, format);
+        for (at, cut, insert) in edits {
+            let i = ((text.len() as f64) * at) as usize;
+            let j = (i + cut).min(text.len());
+            if text.is_char_boundary(i) && text.is_char_boundary(j) {
+                text.replace_range(i..j, insert);
+            }
+        }
+        match tlc::lomap::from_lomap(&Source::new("fuzz.yaml", text.as_str())) {
+            Ok((_, nfa)) => {
+                if let Err(e) = nfa.determinize(2000) {
+                    let _ = e.render();
+                }
+            }
+            Err(e) => {
+                let _ = e.render();
+            }
+        }
+    }
+}

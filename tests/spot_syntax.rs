@@ -147,3 +147,33 @@ fn deep_and_exploding_spot_formulas_get_errors() {
     let err = tlc::load_spot_formula(&Source::new("wide", nested.as_str()), s).unwrap_err();
     assert_eq!(err.kind(), tlc::ErrorKind::TooLarge);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 2000, ..Default::default() })]
+
+    /// Any soup of Spot's tokens (and some that are not) parses or gets an error that renders;
+    /// what parses compiles or is refused by name, never a panic.
+    #[test]
+    fn the_spot_parser_never_panics(
+        tokens in proptest::collection::vec(proptest::sample::select(vec![
+            "a", "b", "\"c d\"", "F", "G", "X", "X[!]", "X[2]", "U", "R", "W", "M", "V", "!",
+            "~", "&", "&&", "|", "||", "->", "=>", "<->", "xor", "^", "(", ")", "1", "0",
+            "true", "false", "[]", "<>", "{", "}", "[", "]", " ", "#", "Fa", "GFb", "aUb",
+            "F1", "\"", "\\", "é", "/\\", "\\/",
+        ]), 0..24),
+        weak in proptest::bool::ANY,
+    ) {
+        let text = tokens.concat();
+        let x = if weak { NextReading::Weak } else { NextReading::Strong };
+        match tlc::load_spot_formula(&Source::new("<fuzz>", text.as_str()), x) {
+            Ok(spec) => {
+                if let Err(e) = Artifact::compile(&spec, &[], spec.root().unwrap(), false, 2000) {
+                    let _ = e.render();
+                }
+            }
+            Err(e) => {
+                let _ = e.render();
+            }
+        }
+    }
+}
