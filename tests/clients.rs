@@ -21,7 +21,9 @@
 //!   `-1` is done.
 //!
 //! Over corpus formulas (when `../shared` is there), random formulas, the fixture specs' tasks
-//! and the edge cases (`true`, empty languages), every word's verdict must agree with tlc's.
+//! and the edge cases (`true`, empty languages), every word's verdict must agree with tlc's:
+//! the automaton's, which for the corpus and the edge cases is also checked against the
+//! evaluator of `tlc check -e` on the word as a trajectory.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -36,11 +38,13 @@ use tlc::span::Source;
 
 mod common;
 
-/// One automaton to export: a label, its atoms and the automaton.
+/// One automaton to export: a label, its atoms and the automaton, and for a bare formula over
+/// free propositions its spec, to judge words as `tlc check` does.
 struct Case {
     label: String,
     names: Vec<String>,
     automaton: Automaton,
+    spec: Option<tlc::logic::Spec>,
 }
 
 fn compiled(label: String, spec: &tlc::logic::Spec, flat: bool) -> Vec<Case> {
@@ -51,6 +55,7 @@ fn compiled(label: String, spec: &tlc::logic::Spec, flat: bool) -> Vec<Case> {
             label: format!("{label}#{}", t.name),
             names: t.atom_names.clone(),
             automaton: t.automaton.automaton.clone(),
+            spec: None,
         })
         .collect()
 }
@@ -84,10 +89,17 @@ fn build_cases() -> Vec<Case> {
         let spec = tlc::load_formula(&Source::new("<formula>", text)).unwrap();
         compiled(label, &spec, false)
     };
+    // over free propositions only: judged by `tlc check`'s evaluator too
+    let free = |label: String, text: &str| {
+        let spec = tlc::load_formula(&Source::new("<formula>", text)).unwrap();
+        let mut cases = compiled(label, &spec, false);
+        cases[0].spec = Some(spec);
+        cases
+    };
     if let Some(tsv) = corpus() {
         for line in tsv.lines().filter(|l| !l.trim().is_empty()) {
             let cols: Vec<&str> = line.split('\t').collect();
-            out.extend(formula(format!("corpus {}", cols[0]), cols[2]));
+            out.extend(free(format!("corpus {}", cols[0]), cols[2]));
         }
     }
     let mut runner = TestRunner::deterministic();
@@ -102,7 +114,7 @@ fn build_cases() -> Vec<Case> {
         out.extend(compiled(file.to_string(), &spec, true));
     }
     for text in ["true", "false", "X false", "F true", "a", "!a", "a & X false", "X X b"] {
-        out.extend(formula(format!("edge `{text}`"), text));
+        out.extend(free(format!("edge `{text}`"), text));
     }
     out
 }
@@ -111,6 +123,41 @@ fn build_cases() -> Vec<Case> {
 /// the automaton letter by letter.
 fn tlc_accepts(a: &Automaton, word: &[u32]) -> bool {
     a.dfa().is_accepting(a.dfa().run(word.iter().copied()))
+}
+
+/// The verdict of `tlc check -e FORMULA` on the word as a trajectory: a free proposition's
+/// column is 1 where it holds and -1 where it does not (a proposition the automaton does not
+/// read, as in `a & X false`, is -1 throughout), plus one column no formula reads, so that a
+/// formula without propositions still has a trajectory of the word's length.
+fn tlc_check(spec: &tlc::logic::Spec, names: &[String], word: &[u32]) -> bool {
+    let mut columns: Vec<String> = spec.vars().iter().map(|v| v.name.clone()).collect();
+    let rows: Vec<Vec<f64>> = word
+        .iter()
+        .map(|l| {
+            let mut row: Vec<f64> = columns
+                .iter()
+                .map(|c| match names.iter().position(|n| n == c) {
+                    Some(i) if l >> i & 1 == 1 => 1.0,
+                    _ => -1.0,
+                })
+                .collect();
+            row.push(0.0);
+            row
+        })
+        .collect();
+    columns.push("_unread".to_string());
+    let trace = tlc::eval::Trace::new(columns, &rows);
+    let settings = tlc::eval::Settings::default();
+    tlc::eval::evaluate(spec, spec.root().unwrap(), &trace, settings).unwrap().satisfied
+}
+
+/// tlc's verdict, checked against `tlc check`'s evaluator where the case has a spec.
+fn verdict(case: &Case, word: &[u32]) -> bool {
+    let accepts = tlc_accepts(&case.automaton, word);
+    if let Some(spec) = &case.spec {
+        assert_eq!(tlc_check(spec, &case.names, word), accepts, "{}: {word:?}", case.label);
+    }
+    accepts
 }
 
 fn random_words(rng: &mut StdRng, atoms: usize, count: usize) -> Vec<Vec<u32>> {
@@ -507,12 +554,7 @@ fn lomap_loads_every_tlc_lomap_file_and_agrees_on_every_word() {
         let ws = random_words(&mut rng, case.names.len(), 20);
         for w in &ws {
             let letters: Vec<Vec<&str>> = w.iter().map(|&l| true_names(l, &props)).collect();
-            assert_eq!(
-                fsa.accepts(&letters),
-                tlc_accepts(&case.automaton, w),
-                "{}: {w:?}",
-                case.label
-            );
+            assert_eq!(fsa.accepts(&letters), verdict(case, w), "{}: {w:?}", case.label);
             words += 1;
         }
         // tlc's FSA is complete: add_trap_state finds nothing to add
@@ -525,12 +567,7 @@ fn lomap_loads_every_tlc_lomap_file_and_agrees_on_every_word() {
             assert_eq!(fsa.add_trap_state(), Ok(true), "{}", case.label);
             for w in &ws {
                 let letters: Vec<Vec<&str>> = w.iter().map(|&l| true_names(l, &props)).collect();
-                assert_eq!(
-                    fsa.accepts(&letters),
-                    tlc_accepts(&case.automaton, w),
-                    "{}",
-                    case.label
-                );
+                assert_eq!(fsa.accepts(&letters), verdict(case, w), "{}", case.label);
             }
             trapped += 1;
         }
@@ -902,9 +939,8 @@ fn reward_machines_agree_with_tlc_on_every_word() {
         let (short, _) = tlc::reward_machine::letters(&case.names).unwrap();
         for w in random_words(&mut rng, case.names.len(), 20) {
             let props: Vec<String> = w.iter().map(|&l| true_names(l, &short).concat()).collect();
-            let verdict =
-                rm.accepts(&props).unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.label));
-            assert_eq!(verdict, tlc_accepts(a, &w), "{}: {w:?}\n{text}", case.label);
+            let got = rm.accepts(&props).unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.label));
+            assert_eq!(got, verdict(case, &w), "{}: {w:?}\n{text}", case.label);
             words += 1;
         }
     }
