@@ -117,8 +117,13 @@ fn spot_operators_mean_what_spot_means() {
     ] {
         assert_same(&spot(spot_text, s), &tlc_formula(tlc_text), spot_text);
     }
-    let quoted = spot("F \"a b\" & F \"c\\\"d\"", s);
-    assert_eq!(quoted.0, ["a b", "c\"d"]);
+    let quoted = spot("F \"a\" & F \"c_d\"", s);
+    assert_eq!(quoted.0, ["a", "c_d"]);
+    // names tlc's syntax would not read back as the same atom
+    for refused in ["F \"a b\"", "F a.b", "F and", "T U a", "F \"Fc\"", "F \"c\\\"d\""] {
+        let err = tlc::load_spot_formula(&Source::new("<spot>", refused), s).unwrap_err();
+        assert_eq!(err.kind(), tlc::ErrorKind::ReservedName, "{refused}: {}", err.render());
+    }
 }
 
 #[test]

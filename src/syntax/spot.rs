@@ -2,7 +2,9 @@
 //!
 //! Accepted, as Spot's parser reads them:
 //!
-//! - atoms: `[a-zA-Z_.][a-zA-Z0-9_.]*` and double-quoted names (`"a b"`, with `\"` and `\\`);
+//! - atoms: `[a-zA-Z_.][a-zA-Z0-9_.]*` and double-quoted names (with `\"` and `\\`), as long as
+//!   the name is one tlc's own syntax reads back (an identifier, no keyword): an artifact
+//!   stores its formulas as tlc-syntax text, so `"a b"` or `a.b` is refused with a hint;
 //!   as in Spot's lexer, a name cannot start with `F`, `G` or `X` unless a digit follows, so
 //!   unary operators juxtapose: `GFa` is `G F a`, `XFc` is `X F c`, `Fc` is `F c`; `U`, `R`,
 //!   `V`, `W`, `M` alone are operators, inside a longer name (`aUb`, `Ua`) they are letters;
@@ -26,8 +28,10 @@
 use std::sync::Arc;
 
 use crate::error::{Error, ErrorKind, Result};
+use crate::logic::spot_juxtaposition;
 use crate::span::{Source, Span};
 use crate::syntax::ast::{BinaryOp, FormulaAst, FormulaKind, Ident, NaryOp, UnaryOp};
+use crate::syntax::lex::{token, Tok as Tok2};
 use crate::syntax::NEST_LIMIT;
 
 /// How Spot's plain `X` is read.
@@ -440,6 +444,29 @@ fn until(op_span: Span, lhs: FormulaAst, rhs: FormulaAst) -> FormulaAst {
 }
 
 impl Lower<'_> {
+    /// An atom must have a name tlc's own syntax reads back as that atom (an artifact stores
+    /// its formula as tlc-syntax text): an identifier that is no keyword, and that does not read
+    /// as Spot's juxtaposed operators.
+    fn check_name(&self, name: &str, span: Span) -> Result<()> {
+        let identifier =
+            matches!(token(name), (Tok2::Ident(n), rest) if n == name && rest.is_empty());
+        if identifier && spot_juxtaposition(name).is_none() {
+            return Ok(());
+        }
+        Err(Error::at(
+            ErrorKind::ReservedName,
+            format!("`{name}` cannot name an atom in tlc"),
+            self.source,
+            span,
+            "atom name",
+        )
+        .with_help(
+            "tlc names atoms with identifiers (`[A-Za-z_][A-Za-z0-9_]*`, neither a keyword such \
+             as `and`, `until`, `T` nor operators glued to a name such as `Fc`); rename it, \
+             e.g. with `_` for spaces and dots",
+        ))
+    }
+
     fn refuse(&self, op_span: Span, negated: Option<Span>, message: &str, help: &str) -> Error {
         let mut e = Error::at(
             ErrorKind::NotCoSafe,
@@ -472,6 +499,7 @@ impl Lower<'_> {
         Ok(match f {
             Spot::Const(b, span) => node(FormulaKind::Const(*b != neg), *span),
             Spot::Atom(name, span) => {
+                self.check_name(name, *span)?;
                 let atom =
                     node(FormulaKind::Atom(Ident { name: name.clone(), span: *span }), *span);
                 match negated {
