@@ -157,7 +157,8 @@ proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 2000, ..Default::default() })]
 
     /// Any soup of Spot's tokens (and some that are not) parses or gets an error that renders;
-    /// what parses compiles or is refused by name, never a panic.
+    /// what parses prints as tlc-syntax text that loads again, and compiles or is refused by
+    /// name; never a panic.
     #[test]
     fn the_spot_parser_never_panics(
         tokens in proptest::collection::vec(proptest::sample::select(vec![
@@ -167,11 +168,16 @@ proptest::proptest! {
             "F1", "\"", "\\", "é", "/\\", "\\/",
         ]), 0..24),
         weak in proptest::bool::ANY,
+        spaced in proptest::bool::ANY,
     ) {
-        let text = tokens.concat();
+        let text = tokens.join(if spaced { " " } else { "" });
         let x = if weak { NextReading::Weak } else { NextReading::Strong };
         match tlc::load_spot_formula(&Source::new("<fuzz>", text.as_str()), x) {
             Ok(spec) => {
+                // an artifact stores the formula as tlc-syntax text: it must load again
+                let printed = spec.formula_text(&spec.tasks()[0].formula);
+                let again = tlc::load_formula(&Source::new("<printed>", printed.as_str()));
+                proptest::prop_assert!(again.is_ok(), "`{}` printed as `{}`", text, printed);
                 if let Err(e) = Artifact::compile(&spec, &[], spec.root().unwrap(), false, 2000) {
                     let _ = e.render();
                 }
