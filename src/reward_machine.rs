@@ -5,7 +5,9 @@
 //! states, sends every terminal state to one state `-1` (so two lines from one state into two
 //! terminal states overwrite each other), keeps one line per (u1, u2) pair (a second one
 //! overwrites the first), and, on a letter that no line out of the current state matches, goes
-//! to `-1` with reward 0. Reaching `-1` ends the episode (`done`). Its `evaluate_dnf` splits on
+//! to `-1` ("falling off"). Reaching `-1` ends the episode (`done`). The reward of a step is
+//! looked up by (u1, u2), so falling off from a state that has a line into a terminal state is
+//! paid that line's reward; only from other states is it paid 0. Its `evaluate_dnf` splits on
 //! `|` and `&` without trimming and tests a name by membership in the string of true
 //! propositions, so names are single characters.
 //!
@@ -16,18 +18,20 @@
 //!   `a`..`z`, `A`..`Z`, and the first line's comment lists the mapping
 //!   (`0 # initial state; atoms: a = r11, b = r12`);
 //! - one terminal state, the accepting one; every line into it pays 1, every other line 0;
-//! - **no line into the trap**: a letter that leads to tlc's trap falls off the machine, which
-//!   the class answers with `done` and reward 0. That is the class's own convention for
-//!   failure, it ends the episode as tlc's `end_on_trap` does, and it keeps `-1` meaning "the
-//!   task is decided". (A non-terminal sink with a `True` self-loop paying 0 would also agree
-//!   on every verdict, but lets an episode run on in a state from which nothing can be earned.)
+//! - **the trap as a non-terminal sink**: lines into it pay 0 and it keeps a `True` self-loop
+//!   paying 0, so every state has a line for every letter and nothing ever falls off. Leaving
+//!   the trap out (the class's own convention for failure: falling off is done) would be wrong
+//!   here: falling off from a state with a line into the accepting state is paid that line's
+//!   1, so a word entering the trap from such a state would count as accepted. The episode then
+//!   runs on in the trap, paid 0, until the environment ends it; the first line's comment names
+//!   the trap state, for a wrapper that wants tlc's `end_on_trap`;
 //! - the class cannot start in a terminal state (it raises `KeyError: 0`). tlc's compiled
 //!   automata never start in an accepting state (a trajectory has at least one state: `true` is
 //!   a state 0 whose one line, `True`, enters the accepting state paying 1); an artifact whose
 //!   initial state accepts is written the same way, a state 0 whose `True` line enters the
 //!   terminal state 1 paying 1, so the first step is accepted as in `tlc check`;
-//! - an automaton whose language is empty (its initial state is the trap) as a state 0 with one
-//!   line `(0,0,'False',...)`, which no letter matches: the first step falls off, done, reward 0.
+//! - an automaton whose language is empty (its initial state is the trap) as that sink alone:
+//!   no terminal state and one line `(0,0,'True',ConstantRewardFunction(0))`.
 //!
 //! An automaton whose accepting states are not absorbing (a finite-word DFA imported from HOA)
 //! cannot be written: the class ends the episode at a terminal state.
@@ -85,6 +89,9 @@ pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> Result<Stri
         .with_help("compile the task with tlc: its accepting state is absorbing"));
     }
     let mut out = String::from("0 # initial state");
+    if let Some(trap) = automaton.trap() {
+        out.push_str(&format!("; trap: {trap}"));
+    }
     if mapped {
         let pairs: Vec<String> =
             short.iter().zip(names).map(|(s, n)| format!("{s} = {n}")).collect();
@@ -96,19 +103,17 @@ pub fn to_reward_machine(automaton: &Automaton, names: &[String]) -> Result<Stri
         out.push_str("(0,1,'True',ConstantRewardFunction(1))\n");
         return Ok(out);
     }
-    if automaton.trap() == Some(0) || accepting.is_empty() {
-        out.push_str("[] # terminal states (the language is empty: every first step falls off)\n");
-        out.push_str("(0,0,'False',ConstantRewardFunction(0))\n");
+    if accepting.is_empty() {
+        out.push_str("[] # terminal states: none, the language is empty\n");
+        out.push_str("(0,0,'True',ConstantRewardFunction(0))\n");
         return Ok(out);
     }
     let terminal = accepting[0];
-    out.push_str(&format!(
-        "[{terminal}] # terminal states: the accepting one; a letter with no line falls off (trap)\n"
-    ));
+    out.push_str(&format!("[{terminal}] # terminal states: the accepting one\n"));
     // one line per (source, target), every accepting target merged into one
     let mut lines: BTreeMap<(u32, u32), Vec<String>> = BTreeMap::new();
     for e in automaton.edges() {
-        if automaton.is_accepting(e.from) || automaton.trap() == Some(e.to) {
+        if automaton.is_accepting(e.from) {
             continue;
         }
         let to = if automaton.is_accepting(e.to) { terminal } else { e.to };

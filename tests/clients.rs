@@ -17,8 +17,9 @@
 //!   read line by line with `eval`, lines out of terminal states skipped, every terminal target
 //!   sent to `-1`, one entry per (u1, u2) pair, a step taking the first line whose DNF holds
 //!   (`evaluate_dnf`: split on `|`, then `&`, then `!`, `True`/`False`, membership of a name in
-//!   the string of true propositions), and falling off to `-1` with reward 0 when none does;
-//!   `-1` is done.
+//!   the string of true propositions), and falling off to `-1` when none does; `-1` is done; the
+//!   reward is looked up by (u1, u2), so falling off pays what the line from u1 into a terminal
+//!   state pays (0 only where u1 has no such line).
 //!
 //! Over corpus formulas (when `../shared` is there), random formulas, the fixture specs' tasks
 //! and the edge cases (`true`, empty languages), every word's verdict must agree with tlc's:
@@ -872,14 +873,17 @@ impl RewardMachine {
         Ok(RewardMachine { u0, delta })
     }
 
-    /// `step(u1, true_props)`: (u2, reward, done), or the KeyError it raises.
+    /// `step(u1, true_props)`: (u2, reward, done), or the KeyError it raises. The target is the
+    /// first line whose DNF holds, else -1 (falling off); the reward is the one stored for
+    /// (u1, u2), whichever way u2 was reached, else 0.
     fn step(&self, u1: i64, true_props: &str) -> Result<(i64, i64, bool), String> {
         assert_ne!(u1, -1, "the RM was set to a terminal state!");
         let lines = self.delta.get(&u1).ok_or(format!("KeyError: {u1}"))?;
-        let (u2, reward) = lines
+        let u2 = lines
             .iter()
             .find(|(_, dnf, _)| evaluate_dnf(dnf, true_props))
-            .map_or((-1, 0), |(u2, _, r)| (*u2, *r));
+            .map_or(-1, |(u2, _, _)| *u2);
+        let reward = lines.iter().find(|(t, _, _)| *t == u2).map_or(0, |(_, _, r)| *r);
         Ok((u2, reward, u2 == -1))
     }
 
@@ -956,20 +960,33 @@ fn reward_machine_layout() {
     assert_eq!(
         text,
         "0 # initial state\n\
-         [2] # terminal states: the accepting one; a letter with no line falls off (trap)\n\
+         [2] # terminal states: the accepting one\n\
          (0,0,'!c',ConstantRewardFunction(0))\n\
          (0,1,'c&!d',ConstantRewardFunction(0))\n\
          (0,2,'c&d',ConstantRewardFunction(1))\n\
          (1,1,'!d',ConstantRewardFunction(0))\n\
          (1,2,'d',ConstantRewardFunction(1))\n"
     );
+    // the trap is a sink paid 0, not left out: falling off from state 0, which has a line into
+    // the accepting state, would be paid that line's 1
+    let spec = tlc::load_formula(&Source::new("f", "a & X b")).unwrap();
+    let case = &compiled("f".into(), &spec, false)[0];
+    let text = tlc::reward_machine::to_reward_machine(&case.automaton, &case.names).unwrap();
+    let trap = case.automaton.trap().unwrap();
+    assert!(text.starts_with(&format!("0 # initial state; trap: {trap}\n")), "{text}");
+    assert!(
+        text.contains(&format!("({trap},{trap},'True',ConstantRewardFunction(0))\n")),
+        "{text}"
+    );
+    let rm = RewardMachine::load(&text).unwrap();
+    assert_eq!(rm.accepts(&["a".into(), "".into(), "b".into()]), Ok(false));
     let spec = tlc::load_formula(&Source::new("f", "X false")).unwrap();
     let case = &compiled("f".into(), &spec, false)[0];
     let text = tlc::reward_machine::to_reward_machine(&case.automaton, &case.names).unwrap();
     assert_eq!(
         text,
-        "0 # initial state\n[] # terminal states (the language is empty: every first step \
-         falls off)\n(0,0,'False',ConstantRewardFunction(0))\n"
+        "0 # initial state; trap: 0\n[] # terminal states: none, the language is empty\n\
+         (0,0,'True',ConstantRewardFunction(0))\n"
     );
     // tlc's `true` does not start in an accepting state (a trajectory has at least one state):
     // its one line enters the terminal state on the first step
