@@ -404,7 +404,8 @@ pub struct CheckArgs {
 /// How a bare formula (`-e`) is written.
 #[derive(Debug, Args)]
 pub struct SyntaxArgs {
-    /// The syntax of `-e FORMULA`: tlc's own, or Spot's (`GFa`, `X[!]`, `W R M`, `xor`, ...).
+    /// The syntax of `-e FORMULA`: tlc's own, or Spot's (`XFa`, `X[!]`, `M`, `!(a R b)`, `xor`,
+    /// `<->`, ...).
     #[arg(long, value_enum, default_value_t = SyntaxArg::Tlc)]
     pub syntax: SyntaxArg,
 
