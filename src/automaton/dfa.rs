@@ -50,6 +50,26 @@ impl Dfa {
         dfa
     }
 
+    /// A DFA from an explicit transition table over few atoms (`delta[state * 2^atoms +
+    /// letter]`), for tests and small hand-made automata.
+    ///
+    /// # Panics
+    /// If `atoms` is above 16, or the table does not have one entry per state and letter.
+    pub fn from_table(atoms: usize, delta: &[u32], accepting: Vec<bool>) -> Dfa {
+        assert!(atoms <= 16, "an explicit table of 2^atoms letters");
+        let letters = 1usize << atoms;
+        assert_eq!(delta.len(), accepting.len() * letters, "one transition per state and letter");
+        let full = super::full_mask(atoms);
+        let out = (0..accepting.len())
+            .map(|s| {
+                (0..letters)
+                    .map(|l| (delta[s * letters + l], Letters::cube(atoms, full, l as u64)))
+                    .collect()
+            })
+            .collect();
+        Dfa::new(atoms, out, accepting)
+    }
+
     /// Whether each state's edges are disjoint and complete.
     fn check(&self) -> std::result::Result<(), String> {
         for (s, edges) in self.out.iter().enumerate() {
@@ -479,7 +499,8 @@ impl Nfa {
     /// The equivalent complete DFA by subset construction (the empty set is the rejecting
     /// sink), not minimised, within `limits`. The letters leaving a subset are split into the
     /// classes that lead to the same subset, so nothing is enumerated.
-    pub fn determinize(&self, limits: &Limits) -> Result<Dfa> {
+    pub fn determinize(&self, max_states: usize) -> Result<Dfa> {
+        let limits = &Limits::new(max_states);
         let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); self.accepting.len()];
         for (i, (from, _, _)) in self.edges.iter().enumerate() {
             out_of[*from as usize].push(i);

@@ -19,7 +19,7 @@
 //! refused by name.
 
 use super::{AccCond, HoaAutomaton};
-use crate::automaton::{Dfa, Letters, Limits, Nfa, MAX_ATOMS};
+use crate::automaton::{Dfa, Letters, Nfa, MAX_ATOMS};
 use crate::error::{Error, ErrorKind, Result};
 
 /// How to read an automaton's acceptance over finite words.
@@ -193,7 +193,7 @@ fn finite(x: &Explicit, max_states: usize) -> Result<Dfa> {
         initial: x.start.clone(),
         edges: x.edges.iter().map(|(f, s, t, _)| (*f, s.clone(), *t)).collect(),
     };
-    nfa.determinize(&Limits::new(max_states))
+    nfa.determinize(max_states)
 }
 
 /// The strongly connected components of a graph (Tarjan's algorithm, iteratively): each

@@ -34,8 +34,9 @@ pub enum Command {
     Dot(ExportArgs),
     /// Write the automata as HOA v1 (deterministic Büchi view, readable by Spot's tools).
     Hoa(ExportArgs),
-    /// Write a task's automaton as a Lomap-style FSA (JSON).
-    Lomap(ExportArgs),
+    /// Write a task's automaton as a Lomap FSA: the YAML document Lomap's `Fsa.load` reads
+    /// (`--format json` for the same structure as JSON).
+    Lomap(LomapArgs),
     /// Write a task's automaton as a reward machine (the reward_machines project's text format).
     Rm(ExportArgs),
     /// Train an agent on an FSA-augmented MDP built from an artifact.
@@ -62,8 +63,10 @@ pub enum Command {
     Import(ImportArgs),
     /// Decide whether two automata accept the same trajectories.
     ///
-    /// Each of A and B is an artifact (`fsa.json`, the root task, or `fsa.json#TASK`), a HOA
-    /// file (`aut.hoa`, its first automaton, or `aut.hoa#N`) or a Lomap-style file. When a HOA
+    /// Each of A and B is an artifact (`fsa.json`, the root task, or `fsa.json#TASK`), a spec
+    /// (`spec.tl`, `spec.tl#TASK`), a formula (`spot:F(a & XFb)` in Spot's syntax, `tlc:F a`
+    /// in tlc's), a HOA file (`aut.hoa`, its first automaton, or `aut.hoa#N`) or a Lomap file
+    /// (YAML or JSON). When a HOA
     /// input is read as a Büchi automaton, the two are compared as automata over infinite
     /// words, and the witness is a lasso. Exit 0 when equivalent; otherwise print a shortest trajectory on which
     /// they differ (one valuation per line) and which side accepts it, and exit 1.
@@ -91,6 +94,26 @@ pub struct ExportArgs {
 
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// Arguments of `tlc lomap`.
+#[derive(Debug, Args)]
+pub struct LomapArgs {
+    #[command(flatten)]
+    pub export: ExportArgs,
+
+    /// YAML (what Lomap's loader reads) or JSON (the same structure, sets as sorted arrays).
+    #[arg(long, value_enum, default_value_t = LomapFormatArg::Yaml)]
+    pub format: LomapFormatArg,
+}
+
+/// The spellings of a Lomap file.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum LomapFormatArg {
+    /// YAML, the `!Fsa` document of Lomap's `Fsa.load`.
+    Yaml,
+    /// JSON, the same structure.
+    Json,
 }
 
 /// The environments.
@@ -238,7 +261,7 @@ impl From<ReadingArg> for tlc::hoa::Reading {
 /// Arguments of `tlc import`.
 #[derive(Debug, Args)]
 pub struct ImportArgs {
-    /// A HOA file or a Lomap-style JSON file (`-` for stdin).
+    /// A HOA file or a Lomap file, YAML or JSON (`-` for stdin).
     #[arg(value_name = "FILE")]
     pub input: String,
 
@@ -269,6 +292,10 @@ pub struct EquivArgs {
     #[arg(value_name = "B")]
     pub b: String,
 
+    /// How Spot's plain `X` is read in a `spot:FORMULA` operand.
+    #[arg(long, value_enum, default_value_t = SpotXArg::Strong)]
+    pub spot_x: SpotXArg,
+
     #[command(flatten)]
     pub bound: BoundArgs,
 }
@@ -283,6 +310,9 @@ pub struct SpecInput {
     /// A bare formula instead of a spec file; undeclared names are free propositions.
     #[arg(short = 'e', long = "expr", value_name = "FORMULA")]
     pub formula: Option<String>,
+
+    #[command(flatten)]
+    pub syntax: SyntaxArgs,
 
     #[command(flatten)]
     pub set: SpecArgs,
@@ -354,6 +384,9 @@ pub struct CheckArgs {
     pub task: Option<String>,
 
     #[command(flatten)]
+    pub syntax: SyntaxArgs,
+
+    #[command(flatten)]
     pub spec: SpecArgs,
 
     /// ρ_max, the robustness of `true`.
@@ -366,6 +399,69 @@ pub struct CheckArgs {
 
     #[command(flatten)]
     pub bound: BoundArgs,
+}
+
+/// How a bare formula (`-e`) is written.
+#[derive(Debug, Args)]
+pub struct SyntaxArgs {
+    /// The syntax of `-e FORMULA`: tlc's own, or Spot's (`XFa`, `X[!]`, `M`, `!(a R b)`, `xor`,
+    /// `<->`, ...).
+    #[arg(long, value_enum, default_value_t = SyntaxArg::Tlc)]
+    pub syntax: SyntaxArg,
+
+    /// With `--syntax spot`, how Spot's plain `X` is read: `strong` (Spot's `X` over infinite
+    /// words, judged on good prefixes: tlc's `X`) or `weak` (Spot's LTLf `X`, true at the last
+    /// state; accepted only where co-safe, under a negation).
+    #[arg(long, value_enum, default_value_t = SpotXArg::Strong)]
+    pub spot_x: SpotXArg,
+}
+
+/// Formula syntaxes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SyntaxArg {
+    /// tlc's syntax (grammar/tl.ebnf).
+    Tlc,
+    /// Spot's LTL syntax.
+    Spot,
+}
+
+/// Readings of Spot's plain `X`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpotXArg {
+    /// tlc's strong next (Spot's `X` on infinite words).
+    Strong,
+    /// Spot's LTLf weak next.
+    Weak,
+}
+
+impl SyntaxArgs {
+    /// An error unless the options are the defaults: they describe `-e FORMULA`, and a spec
+    /// file is always in tlc's syntax.
+    pub fn only_with_formula(&self) -> tlc::Result<()> {
+        if self.syntax == SyntaxArg::Spot || self.spot_x == SpotXArg::Weak {
+            return Err(tlc::Error::new(
+                tlc::ErrorKind::Usage,
+                "--syntax and --spot-x apply to a bare formula (-e); a spec file is in tlc's syntax",
+            )
+            .with_help("give the formula with -e, or write it in tlc's syntax in the spec"));
+        }
+        Ok(())
+    }
+
+    /// Parses and lowers the bare formula `text` in this syntax.
+    pub fn load(&self, text: &str) -> tlc::Result<tlc::logic::Spec> {
+        let source = tlc::span::Source::new("<formula>", text);
+        match self.syntax {
+            SyntaxArg::Tlc => tlc::load_formula(&source),
+            SyntaxArg::Spot => tlc::load_spot_formula(
+                &source,
+                match self.spot_x {
+                    SpotXArg::Strong => tlc::syntax::spot::NextReading::Strong,
+                    SpotXArg::Weak => tlc::syntax::spot::NextReading::Weak,
+                },
+            ),
+        }
+    }
 }
 
 /// Options shared by the subcommands that read a spec.

@@ -1,4 +1,4 @@
-//! `tlc import`: HOA or Lomap-style automata into an artifact.
+//! `tlc import`: HOA or Lomap automata (YAML or JSON) into an artifact.
 
 use tlc::artifact::Artifact;
 use tlc::automaton::Automaton;
@@ -38,11 +38,7 @@ pub fn run(args: &ImportArgs) -> Result<Outcome> {
             .collect::<Result<_>>()?
     } else {
         let (names, nfa) = tlc::lomap::from_lomap(&source)?;
-        vec![(
-            "lomap".to_string(),
-            names,
-            Automaton::new(&nfa.determinize(&tlc::automaton::Limits::new(args.bound.max_states))?),
-        )]
+        vec![("lomap".to_string(), names, Automaton::new(&nfa.determinize(args.bound.max_states)?))]
     };
     let artifact = Artifact::imported(source.name(), source.text(), automata);
     write_output(&args.output, &artifact.to_json())?;
