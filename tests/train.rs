@@ -163,6 +163,32 @@ fn grid_results_reach_the_optimum() {
     }
 }
 
+/// Issue 14, row 1: a task with an avoid region (`fixtures/specs/avoid.tl`) reaches 100% at
+/// the optimal length with the shipped configs/grid-shortest.toml over 3 seeds, and the
+/// paper's reward (learning rate 1) now finishes too: before the trap penalty its greedy
+/// policy walked into the wall from half the starts (0.50 success).
+#[test]
+fn the_avoid_task_reaches_the_optimum_and_the_paper_reward_no_longer_pays_for_the_trap() {
+    let shipped =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/grid-shortest.toml");
+    let paper = config("[mdp]\nreward = \"paper\"\n[q]\nlearning_rate = 1.0\n");
+    for (cfg, seeds, gap) in
+        [(shipped.as_path(), ["0", "1", "2"].as_slice(), 0.0), (&paper, &["0"], 0.1)]
+    {
+        for &seed in seeds {
+            let out = dir(&format!("avoid-{}-{seed}", cfg.display().to_string().len()));
+            let args = ["train", "--env", "grid", "--fsa", "fixtures/specs/avoid.tl", "--config"];
+            let mut args = args.to_vec();
+            args.extend([cfg.to_str().unwrap(), "--seed", seed, "--out", out.to_str().unwrap()]);
+            let o = tlc(&args);
+            assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+            let s = summary(&out);
+            assert_eq!(s["success_rate"], 1.0, "{} seed {seed}", cfg.display());
+            assert!(s["optimality_gap_mean"].as_f64().unwrap() <= gap, "{s}");
+        }
+    }
+}
+
 #[test]
 fn runs_have_plots_and_the_reward_trace_adds_up_to_the_returns() {
     let cfg = config(SMALL);

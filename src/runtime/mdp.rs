@@ -22,6 +22,32 @@
 //!
 //! An episode ends when the root accepts (success), when the root enters its trap (failure;
 //! switchable), or at the horizon (truncated).
+//!
+//! **Failing never pays (a deliberate departure; the paper is silent).** Equations 7 and 11
+//! are mostly negative far from a region, so an episode that ends in the trap at once would be
+//! worth more than one that tries, and a learner walks into the avoid region (issue 14). So
+//! the trap is made the worst outcome under every reward; see [`Mdp::trap_reward`] and
+//! [`Mdp::trap_potential`] for the bounds:
+//!
+//! - paper: the step that enters the root's trap, when `end_on_trap`, pays
+//!   −(R·horizon + 1) instead of equation 7 or 11, where −R bounds every other step's reward
+//!   from below (R = ρ_max flat, w·ρ_max hierarchical). Any other action's return over the
+//!   rest of an episode of at most `horizon` steps is at least −R·horizon, so entering the
+//!   trap is worse, for any discount (and for a learner that bootstraps at truncation, as
+//!   long as 1/(1 − γ) ≤ horizon: γ 0.99 and horizon 100 are exactly that). Without
+//!   `end_on_trap` every step in the trap already pays the least reward, −R;
+//! - shaped rewards (potential, acceptance, progress): the trap's potential is
+//!   Φ_trap = −(Φ_bound + 1), where −Φ_bound bounds Φ over the other states from below
+//!   (w·ρ_max, plus the sum of each automaton's largest distance to acceptance for
+//!   progress). A return from s̃ is the sparse rewards plus γⁿΦ(s̃ₙ) − Φ(s̃) ≥ −γⁿΦ_bound −
+//!   Φ(s̃), and entering the trap returns γΦ_trap − Φ(s̃), which is less. When the trap ends
+//!   the episode, this is a terminal penalty beyond Ng et al.'s shaping (which would have
+//!   Φ = 0 there); it changes no optimal policy except to make the trap strictly worse than
+//!   giving up elsewhere.
+//!
+//! The hovering problem of the paper's reward remains (its dense term can make staying near a
+//! region worth more than finishing; `configs/grid-shortest.toml` uses `acceptance`). Only the
+//! root's trap counts: a child task in its trap does not end the episode.
 
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
@@ -159,6 +185,10 @@ pub struct Mdp<E: Env> {
     /// states that cannot accept count 0, they end the episode or never progress).
     distance: Vec<Vec<u32>>,
     settings: Settings,
+    /// The reward of the step entering the root's trap when that ends the episode (paper).
+    trap_reward: f64,
+    /// Φ of a state whose root is in its trap (shaped rewards).
+    trap_potential: f64,
     steps: usize,
 }
 
@@ -219,7 +249,17 @@ impl<E: Env> Mdp<E> {
             }
             _ => Vec::new(),
         };
-        let distance = order.iter().map(|&t| distances(&tasks[t])).collect();
+        let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
+        let lowest_reward = if hierarchical { settings.w } else { 1.0 } * settings.rho_max;
+        let trap_reward = -(lowest_reward * settings.horizon as f64 + 1.0);
+        let mut phi_bound = settings.w * settings.rho_max;
+        if let Reward::Progress { .. } = settings.reward {
+            phi_bound += distance
+                .iter()
+                .map(|d| f64::from(d.iter().copied().max().unwrap_or(0)))
+                .sum::<f64>();
+        }
+        let trap_potential = -(phi_bound + 1.0);
         let progress = (0..tasks[root].automaton.len() as u32)
             .map(|q| tasks[root].automaton.progress_guard(q))
             .collect();
@@ -247,8 +287,23 @@ impl<E: Env> Mdp<E> {
             potential: 0.0,
             distance,
             settings,
+            trap_reward,
+            trap_potential,
             steps: 0,
         })
+    }
+
+    /// The paper reward's pay for the step that enters the root's trap when that ends the
+    /// episode: −(R·horizon + 1), R = ρ_max (flat) or w·ρ_max (hierarchical), less than the
+    /// return of any other way to spend the rest of the episode (see the module doc).
+    pub fn trap_reward(&self) -> f64 {
+        self.trap_reward
+    }
+
+    /// The shaped rewards' Φ in a state whose root is in its trap: −(Φ_bound + 1), below Φ of
+    /// every other state (see the module doc).
+    pub fn trap_potential(&self) -> f64 {
+        self.trap_potential
     }
 
     /// The environment.
@@ -446,6 +501,9 @@ impl<E: Env> Mdp<E> {
         let sparse = f64::from(u8::from(sparse));
         let (dense, witness) = match self.settings.reward {
             // equation 7 is ρ itself; equation 11 weighs it by w
+            Reward::Paper if self.settings.end_on_trap && self.root_in_trap() => {
+                (self.trap_reward, None)
+            }
             Reward::Paper => {
                 let (rho, lit) = self.dense_term(true);
                 (if self.hierarchical { self.settings.w * rho } else { rho }, lit)
@@ -478,6 +536,9 @@ impl<E: Env> Mdp<E> {
     fn phi(&mut self) -> (f64, Option<Literal>) {
         if self.root_accepts() {
             return (0.0, None);
+        }
+        if self.root_in_trap() {
+            return (self.trap_potential, None);
         }
         let (rho, lit) = self.dense_term(false);
         let mut phi = self.settings.w * rho;
