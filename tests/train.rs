@@ -280,3 +280,30 @@ fn demo_prints_the_table_and_writes_the_plots() {
     }
     assert!(out.join("paper-flat-seed0/summary.json").exists());
 }
+
+/// Issue 14, row 3: a predicate that holds on every cell leaves no start cell: a clear error,
+/// exit 2, not a panic.
+#[test]
+fn a_predicate_true_on_every_cell_is_an_error_not_a_panic() {
+    let spec = dir("everywhere.tl");
+    std::fs::write(
+        &spec,
+        "var x, y; pred safe = x >= 0; pred goal = abs(x-8)+abs(y-8) < 0.5; task main = safe U goal;",
+    )
+    .unwrap();
+    let out = dir("everywhere");
+    let o = tlc(&[
+        "train",
+        "--env",
+        "grid",
+        "--fsa",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no start cell") && err.contains("`safe` holds on every cell"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+}

@@ -227,6 +227,7 @@ pub fn train_grid(
 ) -> Result<Summary> {
     config.check()?;
     let regions = grid_regions(artifact, config.size);
+    check_starts(&regions, config.size)?;
     let grid = Grid::new(config.size, |x, y| {
         let c = (y as i64 * config.size + x as i64) as usize;
         regions.iter().all(|r| !r.cells[c])
@@ -329,6 +330,30 @@ pub fn train_grid(
         .collect();
     plot::arrow_maps(&out.join("arrow_maps.png"), size, &regions, &panels)?;
     Ok(summary)
+}
+
+/// Episodes start in a cell where no predicate holds (SPEC 8.1): an error naming the
+/// predicates when there is none.
+fn check_starts(regions: &[plot::Region], size: i64) -> Result<()> {
+    let cells = (size * size) as usize;
+    if (0..cells).any(|c| regions.iter().all(|r| !r.cells[c])) {
+        return Ok(());
+    }
+    let everywhere: Vec<String> = regions
+        .iter()
+        .filter(|r| r.cells.iter().all(|&c| c))
+        .map(|r| format!("`{}`", r.name))
+        .collect();
+    let why = if everywhere.is_empty() {
+        "the predicates together hold on every cell".to_string()
+    } else {
+        format!("{} holds on every cell", everywhere.join(", "))
+    };
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!("the {size}×{size} grid has no start cell: an episode starts in a cell where no predicate holds, and {why}"),
+    )
+    .with_help("give every predicate a region that leaves some cell free (a predicate true everywhere, like `x >= 0`, can be dropped: write `true` in the task instead)"))
 }
 
 /// The most arrow-map panels drawn when the config names none.
