@@ -382,7 +382,21 @@ impl Loader<'_> {
             };
             let lhs = self.expr(&p.lhs, &format!("{path}.lhs"), json.vars.len())?;
             let rhs = self.expr(&p.rhs, &format!("{path}.rhs"), json.vars.len())?;
-            preds.push(Predicate { name: p.name.clone(), lhs, op, rhs });
+            let pred = Predicate { name: p.name.clone(), lhs, op, rhs };
+            // the text is what `check` and `stats` show and re-read; the expression is what the
+            // runtime evaluates: they must agree, or the file was edited by hand
+            let derived = pred.text(&|v| json.vars[v.index()].clone());
+            if derived != p.text {
+                return Err(bad(
+                    &format!("{path}.text"),
+                    format!(
+                        "`{}` does not match the predicate's expression (lhs, op, rhs), which reads `{derived}`: the file was edited after tlc wrote it",
+                        p.text
+                    ),
+                )
+                .with_help("compile the spec again (`tlc compile SPEC.tl -o ...`), or edit the text and the expression alike"));
+            }
+            preds.push(pred);
             pred_texts.push(p.text.clone());
         }
         let n_tasks = json.tasks.len();
