@@ -307,3 +307,41 @@ fn a_predicate_true_on_every_cell_is_an_error_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out.exists());
 }
+
+/// Issue 14, row 9: evaluation keeps only what the plots need. With an unreachable goal and
+/// the longest horizon allowed, each evaluation path stops at the first repeated state (the
+/// greedy policy cycles from there), so it is never longer than the states; a longer horizon
+/// is refused, naming the limit.
+#[test]
+fn evaluation_memory_does_not_grow_with_the_horizon() {
+    use tlc::runtime::train::{GridConfig, MAX_HORIZON};
+    let text = "var x, y; pred goal = x > 100; task main = F goal;";
+    let spec = tlc::load_spec(&tlc::span::Source::new("unreachable.tl", text), &[]).unwrap();
+    let art = tlc::artifact::Artifact::compile(
+        &spec,
+        &[],
+        spec.root().unwrap(),
+        false,
+        tlc::automaton::DEFAULT_MAX_STATES,
+    )
+    .unwrap();
+    let mut run = GridConfig::default();
+    run.mdp.horizon = MAX_HORIZON;
+    run.q.updates = 2000;
+    run.q.log_every = 1000;
+    run.eval_episodes = 5;
+    let out = dir("long-horizon");
+    let summary =
+        tlc::runtime::train::train_grid(&art, art.root.index(), &run, &out, None, |_| {}).unwrap();
+    let states = 81 * 2;
+    for e in &summary.evaluation {
+        assert!(!e.success);
+        assert_eq!(e.length, MAX_HORIZON, "the episode still counts as running to the horizon");
+        assert!(e.path.len() <= states + 1, "{} cells kept", e.path.len());
+    }
+    let cfg = config(&format!("[mdp]\nhorizon = {}\n", MAX_HORIZON + 1));
+    let o = train_grid(&cfg, None, &dir("too-long"));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mdp.horizon: must be at most 100000"), "{err}");
+}

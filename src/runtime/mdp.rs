@@ -316,6 +316,11 @@ impl<E: Env> Mdp<E> {
         &mut self.env
     }
 
+    /// The episode length at which an episode is truncated.
+    pub fn horizon(&self) -> usize {
+        self.settings.horizon
+    }
+
     /// Whether the root task is over tasks.
     pub fn is_hierarchical(&self) -> bool {
         self.hierarchical

@@ -288,12 +288,17 @@ pub struct Episode {
     pub length: usize,
     /// The shortest satisfying episode from the same start, if there is one.
     pub optimal: Option<usize>,
-    /// The cells visited and the automaton states there, the start included.
+    /// The cells visited and the automaton states there, the start included, up to the first
+    /// state visited twice (included): from there the greedy policy, deterministic on a
+    /// deterministic grid, repeats the same cycle until the horizon. So the path is never
+    /// longer than the number of states, whatever the horizon (issue 14: all of a 10⁶-step
+    /// horizon was kept).
     #[serde(skip)]
     pub path: Vec<((i64, i64), Vec<u32>)>,
 }
 
-/// Runs the greedy policy from `start`.
+/// Runs the greedy policy from `start`. A state reached twice means the policy cycles: the
+/// episode is a failure of the horizon's length, found without stepping to the horizon.
 pub fn greedy_episode(
     mdp: &mut Mdp<Grid>,
     q: &QTable,
@@ -302,19 +307,27 @@ pub fn greedy_episode(
 ) -> Episode {
     let end = mdp.reset_with(|g| g.set_cell(start.0, start.1));
     let mut path = vec![(start, mdp.automaton_states().to_vec())];
+    let mut seen: std::collections::HashSet<usize> =
+        std::collections::HashSet::from([q.index(start, mdp.automaton_states())]);
+    let mut length = 0;
     let success = if end.terminated {
         mdp.root_accepts()
     } else {
         loop {
             let a = q.greedy(q.index(mdp.env().cell(), mdp.automaton_states()));
             let t = mdp.step(&a, rng);
-            path.push((mdp.env().cell(), mdp.automaton_states().to_vec()));
+            length += 1;
+            let cell = mdp.env().cell();
+            path.push((cell, mdp.automaton_states().to_vec()));
             if t.end.terminated || t.end.truncated {
                 break t.success;
             }
+            if !seen.insert(q.index(cell, mdp.automaton_states())) {
+                length = mdp.horizon();
+                break false;
+            }
         }
     };
-    let length = path.len() - 1;
     Episode { start, success, length, optimal: shortest(mdp, start, rng), path }
 }
 

@@ -147,6 +147,10 @@ impl GridConfig {
         if self.mdp.horizon == 0 {
             return bad("mdp.horizon", "must be positive");
         }
+        if self.mdp.horizon > MAX_HORIZON {
+            let why = format!("must be at most {MAX_HORIZON}, the longest episode tlc runs");
+            return bad("mdp.horizon", &why);
+        }
         self.q.check()
     }
 
@@ -161,6 +165,9 @@ impl GridConfig {
         }
     }
 }
+
+/// The longest grid episode a config may ask for (`mdp.horizon`), as for PPO.
+pub const MAX_HORIZON: usize = 100_000;
 
 /// The evaluation of a trained policy.
 #[derive(Clone, Debug, PartialEq, Serialize)]
