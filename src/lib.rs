@@ -46,6 +46,7 @@ pub mod hoa;
 pub mod logic;
 pub mod lomap;
 pub mod nn;
+pub mod output;
 pub mod plot;
 pub mod reward_machine;
 pub mod runtime;

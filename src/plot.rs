@@ -93,7 +93,8 @@ pub fn has_font() -> bool {
     })
 }
 
-/// Draws into `path` through a temporary file and renames it into place.
+/// Draws into `path` through a temporary file and renames it into place (a device or FIFO is
+/// written through, a link followed: [`crate::output::write_with`]).
 fn render(
     path: &Path,
     size: (u32, u32),
@@ -101,15 +102,28 @@ fn render(
 ) -> Result<()> {
     let fail =
         |e: String| Error::new(ErrorKind::Io, format!("cannot draw `{}`: {e}", path.display()));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("plot.png");
-    let tmp = path.with_file_name(format!(".{name}.tmp.png"));
-    {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-        draw(&root).map_err(fail)?;
-        root.present().map_err(|e| fail(e.to_string()))?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| fail(e.to_string()))
+    let mut drawn: std::result::Result<(), String> = Ok(());
+    crate::output::write_with(path, |tmp| {
+        // plotters picks the encoder by extension
+        let mut png = tmp.as_os_str().to_owned();
+        png.push(".png");
+        let png = std::path::PathBuf::from(png);
+        let result = (|| {
+            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| e.to_string())?;
+            draw(&root)?;
+            root.present().map_err(|e| e.to_string())
+        })();
+        if let Err(e) = result {
+            let _ = std::fs::remove_file(&png);
+            drawn = Err(e);
+            return Err(std::io::Error::other("drawing failed"));
+        }
+        std::fs::rename(&png, tmp).inspect_err(|_| {
+            let _ = std::fs::remove_file(&png);
+        })
+    })
+    .map_err(|e| fail(drawn.clone().err().unwrap_or_else(|| e.to_string())))
 }
 
 fn text<E: std::fmt::Display>(e: E) -> String {

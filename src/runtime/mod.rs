@@ -15,12 +15,10 @@ use std::path::Path;
 use crate::error::{Error, ErrorKind, Result};
 
 /// Writes `text` to `dir/name` through a temporary file and a rename, so that the file is
-/// either the old one or the new one, never half written.
+/// either the old one or the new one, never half written, and no temporary file is left on an
+/// error ([`crate::output::write`]).
 pub(crate) fn write_atomic(dir: &Path, name: &str, text: &str) -> Result<()> {
-    let io = |path: &Path, e: std::io::Error| {
-        Error::new(ErrorKind::Io, format!("cannot write `{}`: {e}", path.display()))
-    };
-    let (path, tmp) = (dir.join(name), dir.join(format!(".{name}.tmp")));
-    std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
-    std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))
+    let path = dir.join(name);
+    crate::output::write(&path, text.as_bytes())
+        .map_err(|e| Error::new(ErrorKind::Io, format!("cannot write `{}`: {e}", path.display())))
 }

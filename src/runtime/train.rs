@@ -378,23 +378,32 @@ pub fn curve(label: &str, rows: &[qlearn::MetricsRow]) -> plot::Curve {
 }
 
 /// Writes the reward trace (`--trace-rewards`): one JSON object a step, to a temporary file
-/// renamed into place when training ends.
+/// renamed into place when training ends (a link is followed; a device or FIFO is written
+/// directly; the temporary file is removed on any error).
 struct Tracer {
     path: std::path::PathBuf,
-    tmp: std::path::PathBuf,
+    /// The temporary file, `None` when writing straight into a special file.
+    tmp: Option<std::path::PathBuf>,
     out: std::io::BufWriter<std::fs::File>,
     error: Option<std::io::Error>,
 }
 
 impl Tracer {
     fn create(path: &Path) -> Result<Tracer> {
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("trace");
-        let tmp = path.with_file_name(format!(".{name}.tmp"));
-        let file = std::fs::File::create(&tmp).map_err(|e| {
+        let fail = |e: std::io::Error| {
             Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", path.display()))
-        })?;
+        };
+        let special = crate::output::is_special(path);
+        let target = if special { path.to_path_buf() } else { crate::output::resolve(path) };
+        let (file, tmp) = if special {
+            (std::fs::OpenOptions::new().write(true).open(&target).map_err(fail)?, None)
+        } else {
+            let name = target.file_name().and_then(|n| n.to_str()).unwrap_or("trace");
+            let tmp = target.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+            (std::fs::File::create(&tmp).map_err(fail)?, Some(tmp))
+        };
         let out = std::io::BufWriter::new(file);
-        Ok(Tracer { path: path.to_path_buf(), tmp, out, error: None })
+        Ok(Tracer { path: target, tmp, out, error: None })
     }
 
     fn record(&mut self, step: &qlearn::StepView, pred_names: &[String]) {
@@ -428,15 +437,33 @@ impl Tracer {
 
     fn finish(mut self) -> Result<()> {
         use std::io::Write;
+        let path = self.path.clone();
         let io = |e: std::io::Error| {
-            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", self.path.display()))
+            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", path.display()))
         };
-        if let Some(e) = self.error.take() {
-            let _ = std::fs::remove_file(&self.tmp);
-            return Err(io(e));
+        let result = match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
         }
-        self.out.flush().map_err(io)?;
-        std::fs::rename(&self.tmp, &self.path).map_err(io)
+        .and_then(|()| match &self.tmp {
+            Some(tmp) => std::fs::rename(tmp, &self.path),
+            None => Ok(()),
+        });
+        if result.is_err() {
+            if let Some(tmp) = &self.tmp {
+                let _ = std::fs::remove_file(tmp);
+            }
+        }
+        result.map_err(io)
+    }
+}
+
+impl Drop for Tracer {
+    /// A run that fails before `finish` leaves no temporary file (after a rename there is none).
+    fn drop(&mut self) {
+        if let Some(tmp) = &self.tmp {
+            let _ = std::fs::remove_file(tmp);
+        }
     }
 }
 

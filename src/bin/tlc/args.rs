@@ -149,6 +149,11 @@ pub struct TrainArgs {
     #[arg(long)]
     pub resume: bool,
 
+    /// Replace the run already in --out (without it, an existing run is refused: use --resume
+    /// to continue a PPO run, or another --out).
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
+
     /// Write every training step's reward to FILE as JSON lines: the automaton states before
     /// and after, the root's edge, the sparse and dense terms, and the literal whose
     /// robustness the dense term is.
@@ -200,6 +205,10 @@ pub struct PlotArgs {
     /// episodes (the paper's Figures 6 and 7, over seeds).
     #[arg(long)]
     pub pool: bool,
+
+    /// Replace FILE even when it exists and is not a PNG (such as a run's metrics.csv).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `tlc demo`.

@@ -54,8 +54,9 @@ pub fn artifact(path: &str, set: &SpecArgs, max_states: usize) -> Result<Artifac
     Artifact::compile(&spec, &overrides, spec.root()?, false, max_states)
 }
 
-/// Writes `text` to `path` (standard output for `-`) through a temporary file and a rename, so
-/// that a failed run never leaves a half-written file.
+/// Writes `text` to `path` (standard output for `-`): through a temporary file and a rename
+/// for a regular file, so that a failed run never leaves a half-written file; through a link
+/// to its target; directly into a device or FIFO ([`tlc::output`]).
 pub fn write_output(path: &str, text: &str) -> Result<()> {
     let io = |e: std::io::Error| Error::new(ErrorKind::Io, format!("cannot write `{path}`: {e}"));
     if path == "-" {
@@ -64,13 +65,5 @@ pub fn write_output(path: &str, text: &str) -> Result<()> {
             _ => Ok(()),
         };
     }
-    let target = std::path::Path::new(path);
-    let name = target.file_name().ok_or_else(|| io(std::io::ErrorKind::InvalidInput.into()))?;
-    let tmp =
-        target.with_file_name(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, target).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })
+    tlc::output::write(std::path::Path::new(path), text.as_bytes()).map_err(io)
 }

@@ -4,12 +4,13 @@ use std::path::Path;
 
 use tlc::plot::{pool, Curve};
 use tlc::runtime::train::{read_curve, run_kind};
-use tlc::Result;
+use tlc::{Error, ErrorKind, Result};
 
 use crate::args::PlotArgs;
 use crate::Outcome;
 
 pub fn run(args: &PlotArgs) -> Result<Outcome> {
+    refuse_non_png(Path::new(&args.output), args.force)?;
     let runs = args
         .runs
         .iter()
@@ -33,4 +34,25 @@ pub fn run(args: &PlotArgs) -> Result<Outcome> {
     };
     tlc::plot::learning_curves(Path::new(&args.output), &args.title, &curves)?;
     Ok(Outcome::Yes)
+}
+
+/// `-o` onto an existing regular file that is not a PNG (a run's `metrics.csv`, a spec) is
+/// refused unless `--force`: `tlc plot` only ever writes PNGs.
+fn refuse_non_png(path: &Path, force: bool) -> Result<()> {
+    use std::io::Read;
+    if force || !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return Ok(());
+    }
+    let mut head = [0u8; 8];
+    let n = std::fs::File::open(path).and_then(|mut f| f.read(&mut head)).unwrap_or(0);
+    if head[..n] == *b"\x89PNG\r\n\x1a\n" || n == 0 {
+        return Ok(());
+    }
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!("`{}` exists and is not a PNG: the plot would replace it", path.display()),
+    )
+    .with_help(
+        "choose another -o (the default is learning_curves.png), or pass --force to replace it",
+    ))
 }

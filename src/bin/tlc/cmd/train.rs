@@ -30,6 +30,7 @@ fn grid(args: &TrainArgs) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "--resume applies to PPO runs")
             .with_help("a grid run takes a fraction of a second: run it again"));
     }
+    refuse_existing_run(Path::new(&args.out), args.force, "")?;
     let mut config = match &args.config {
         Some(path) => {
             let source = read_source(path)?;
@@ -74,6 +75,9 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to grid runs"));
     }
     let out = Path::new(&args.out);
+    if !args.resume {
+        refuse_existing_run(out, args.force, ", --resume to continue it,")?;
+    }
     // --resume without --config continues with the run's own config and artifact
     let from_checkpoint =
         args.resume && args.config.is_none() && out.join("checkpoint.json").exists();
@@ -127,6 +131,26 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
     bar.finish_and_clear();
     print_line(&mut std::io::stdout().lock(), &describe(&summary, &args.out))?;
     Ok(Outcome::Yes)
+}
+
+/// The files that make a directory a run (grid or PPO).
+const RUN_FILES: [&str; 5] =
+    ["metrics.csv", "summary.json", "config.toml", "checkpoint.json", "qtable.json"];
+
+/// Training into a directory that already holds a run would replace it: refused unless
+/// `--force`.
+fn refuse_existing_run(out: &Path, force: bool, resume: &str) -> Result<()> {
+    let Some(found) = RUN_FILES.iter().find(|f| out.join(f).exists()) else {
+        return Ok(());
+    };
+    if force {
+        return Ok(());
+    }
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!("`{}` already holds a run ({found}): training would replace it", out.display()),
+    )
+    .with_help(format!("choose another --out{resume} or pass --force to replace it")))
 }
 
 fn describe(s: &PpoSummary, dir: &str) -> String {
