@@ -34,8 +34,12 @@ pub struct Source {
 
 impl Source {
     /// A shared source named `name` holding `text`.
+    /// A leading UTF-8 byte order mark (U+FEFF, written by some editors) is dropped.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Arc<Source> {
-        let text = text.into();
+        let mut text = text.into();
+        if text.starts_with('\u{feff}') {
+            text.drain(..'\u{feff}'.len_utf8());
+        }
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
         Arc::new(Source { name: name.into(), text, line_starts })
@@ -82,6 +86,32 @@ impl Source {
             offset -= 1;
         }
         offset
+    }
+}
+
+/// How an error message names a character: `` `c` ``, with its code point and, for a few
+/// kinds that look like ASCII but are not, what it is: `` `А` (U+0410, a Cyrillic letter) ``.
+pub fn describe_char(c: char) -> String {
+    if c.is_ascii_graphic() {
+        return format!("`{c}`");
+    }
+    let code = format!("U+{:04X}", u32::from(c));
+    let kind = match u32::from(c) {
+        0xFEFF => Some("ZERO WIDTH NO-BREAK SPACE, a byte order mark"),
+        0x00A0 => Some("NO-BREAK SPACE"),
+        0x200B => Some("ZERO WIDTH SPACE"),
+        0x2018 | 0x2019 | 0x201C | 0x201D => Some("a typographic quote"),
+        0x2013 | 0x2014 | 0x2212 => Some("a dash, not the ASCII `-`"),
+        0x0370..=0x03FF => Some("a Greek letter"),
+        0x0400..=0x04FF => Some("a Cyrillic letter"),
+        0x00C0..=0x024F => Some("a Latin letter with a diacritic"),
+        _ if c.is_control() => Some("a control character"),
+        _ => None,
+    };
+    let shown = if c.is_control() { String::new() } else { format!("`{c}` ") };
+    match kind {
+        Some(k) => format!("{shown}({code}, {k})"),
+        None => format!("{shown}({code})"),
     }
 }
 

@@ -239,6 +239,16 @@ impl Artifact {
 
     /// Reads and validates an artifact; errors name the JSON path of what is wrong.
     pub fn from_json(source: &Arc<Source>) -> Result<Artifact> {
+        if source.text().trim().is_empty() {
+            return Err(Error::new(
+                ErrorKind::BadArtifact,
+                format!(
+                    "{}: the file is empty, where an artifact (JSON) was expected",
+                    source.name()
+                ),
+            )
+            .with_help("an artifact is what `tlc compile SPEC.tl -o fsa.json` writes"));
+        }
         let value: serde_json::Value = serde_json::from_str(source.text()).map_err(|e| {
             // serde_json counts lines from 1 and columns in bytes from 1
             let lines = source.text().split('\n').count();

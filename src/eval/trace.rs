@@ -146,13 +146,18 @@ impl Trace {
     }
 }
 
-/// The comma-separated fields of `line`, trimmed, each with the byte offset where its text
-/// starts (`line_at` is the line's).
+/// The comma-separated fields of `line`, trimmed and with one pair of surrounding double
+/// quotes removed (`"x"` is `x`, as spreadsheets write headers), each with the byte offset
+/// where its text starts (`line_at` is the line's).
 fn fields(line_at: usize, line: &str) -> impl Iterator<Item = (usize, &str)> {
     let mut at = line_at;
     line.split(',').map(move |f| {
-        let start = at + (f.len() - f.trim_start().len());
+        let mut start = at + (f.len() - f.trim_start().len());
         at += f.len() + 1;
-        (start, f.trim())
+        let mut field = f.trim();
+        if let Some(inner) = field.strip_prefix('"').and_then(|g| g.strip_suffix('"')) {
+            (field, start) = (inner.trim(), start + 1 + (inner.len() - inner.trim_start().len()));
+        }
+        (start, field)
     })
 }

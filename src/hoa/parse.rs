@@ -153,7 +153,7 @@ impl Tok<'_> {
             Tok::Body => "`--BODY--`".to_string(),
             Tok::End => "`--END--`".to_string(),
             Tok::Abort => "`--ABORT--`".to_string(),
-            Tok::Unknown(c) => format!("character `{c}`"),
+            Tok::Unknown(c) => format!("character {}", crate::span::describe_char(*c)),
             Tok::Eof => "end of input".to_string(),
         }
     }
@@ -554,7 +554,7 @@ impl<'a> Parser<'a> {
             )),
             Tok::Unknown(c) => Err(self.fatal(self.error(
                 span,
-                format!("unexpected character `{c}`"),
+                format!("unexpected character {}", crate::span::describe_char(c)),
                 "no HOA token starts with this character",
             ))),
             _ => Ok((tok, span, rest)),

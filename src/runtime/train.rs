@@ -509,8 +509,9 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
         Error::new(ErrorKind::Io, format!("cannot read `{}`: {e}", path.display()))
             .with_help("a run directory holds the metrics.csv that `tlc train` wrote")
     })?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let mut lines = text.trim_start_matches('\u{feff}').lines();
+    let header: Vec<&str> =
+        lines.next().unwrap_or("").split(',').map(|h| h.trim().trim_matches('"')).collect();
     let column = |name: &str| {
         header.iter().position(|h| *h == name).ok_or_else(|| bad(1, format!("no column `{name}`")))
     };

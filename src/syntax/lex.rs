@@ -157,7 +157,7 @@ impl Tok<'_> {
                 format!("keyword `{}`", s.as_str())
             }
             Tok::Sym(s) => format!("`{}`", s.as_str()),
-            Tok::Unknown(c) => format!("character `{c}`"),
+            Tok::Unknown(c) => format!("character {}", crate::span::describe_char(*c)),
             Tok::Eof => "end of input".to_string(),
         }
     }

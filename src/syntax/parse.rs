@@ -171,13 +171,20 @@ impl<'a> Parser<'a> {
                 )
                 .with_help("write numbers as digits with an optional fraction and exponent, like `3`, `0.5` or `1e-3`"),
             )),
-            Tok::Unknown(c) => Err(self.fatal(Error::at(
-                ErrorKind::UnexpectedToken,
-                format!("unexpected character `{c}`"),
-                self.source,
-                span,
-                "no token starts with this character",
-            ))),
+            Tok::Unknown(c) => {
+                let e = Error::at(
+                    ErrorKind::UnexpectedToken,
+                    format!("unexpected character {}", crate::span::describe_char(c)),
+                    self.source,
+                    span,
+                    "no token starts with this character",
+                );
+                Err(self.fatal(if c.is_ascii() {
+                    e
+                } else {
+                    e.with_help("names are ASCII; operators have ASCII, word and a few Unicode spellings (grammar/tl.ebnf): retype the character")
+                }))
+            }
             _ => Ok((tok, span, rest)),
         }
     }

@@ -31,9 +31,24 @@ pub fn overrides(args: &SpecArgs) -> Result<Vec<(String, f64)>> {
     args.set.iter().map(|s| parse_override(s)).collect()
 }
 
-/// Whether a source holds an artifact rather than a spec: JSON starts with `{`.
+/// Whether a source holds an artifact rather than a spec: by the file's extension first
+/// (`.json` an artifact, `.tl` a spec, whatever they hold, so an empty `fsa.json` is reported
+/// as an empty artifact), else by its content (JSON starts with `{`).
 pub fn is_artifact(source: &Source) -> bool {
-    source.text().trim_start().starts_with('{')
+    match std::path::Path::new(source.name()).extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("json") => true,
+        Some(e) if e.eq_ignore_ascii_case("tl") => false,
+        _ => source.text().trim_start().starts_with('{'),
+    }
+}
+
+/// The artifact a source holds, or the one its spec compiles to (root task, no overrides).
+pub fn artifact_of(source: &Arc<Source>, max_states: usize) -> Result<Artifact> {
+    if is_artifact(source) {
+        return Artifact::from_json(source);
+    }
+    let spec = tlc::load_spec(source, &[])?;
+    Artifact::compile(&spec, &[], spec.root()?, false, max_states)
 }
 
 /// An artifact read from `path`, or compiled from the spec there.

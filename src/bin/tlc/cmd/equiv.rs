@@ -10,7 +10,7 @@ use tlc::{Error, ErrorKind, Result};
 
 use crate::args::EquivArgs;
 use crate::cmd::import::is_hoa;
-use crate::input::read_source;
+use crate::input::{artifact_of, is_artifact, read_source};
 use crate::Outcome;
 
 /// A DFA over named atoms, and how to call it in messages.
@@ -56,6 +56,10 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
             omega,
         });
     }
+    if !is_artifact(&source) {
+        // a spec: compiled on the fly (its root task, or `#TASK`)
+        return language(&artifact_of(&source, max_states)?, task, path);
+    }
     let value: Option<serde_json::Value> = serde_json::from_str(source.text()).ok();
     let is_lomap =
         value.as_ref().is_some_and(|v| v.get("graph").is_some() && v.get("format").is_none());
@@ -77,7 +81,11 @@ fn load(spec: &str, reading: Reading, max_states: usize) -> Result<Language> {
             omega: false,
         });
     }
-    let art = Artifact::from_json(&source)?;
+    language(&Artifact::from_json(&source)?, task, path)
+}
+
+/// The language of an artifact's task (`None`: its root).
+fn language(art: &Artifact, task: Option<&str>, path: &str) -> Result<Language> {
     let t = art.select_task(task)?;
     let task = &art.tasks[t.index()];
     Ok(Language {
