@@ -133,20 +133,35 @@ fn text<E: std::fmt::Display>(e: E) -> String {
 /// Episode length mean ± std against policy updates, one curve per run (the paper's
 /// Figures 6 and 7).
 pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<()> {
+    learning_curves_over(path, title, "policy updates", curves)
+}
+
+/// [`learning_curves`] with the x axis named `x_name` (a PPO run's `updates` are its
+/// iterations).
+pub fn learning_curves_over(
+    path: &Path,
+    title: &str,
+    x_name: &str,
+    curves: &[Curve],
+) -> Result<()> {
     let points = curves.iter().flat_map(|c| &c.points).filter(|p| p.1.is_finite());
     let (x_max, y_max) =
         points.fold((1.0f64, 1.0f64), |(x, y), p| (x.max(p.0), y.max(p.1 + p.2.max(0.0))));
     render(path, (900, 560), |root| {
         let font = has_font();
         let mut builder = ChartBuilder::on(root);
-        builder.margin(15);
+        // room on the right for the last x label, which is centred on the axis's end
+        builder.margin(15).margin_right(45);
         if font {
             builder.caption(title, (FONT, 22)).x_label_area_size(45).y_label_area_size(60);
         }
         let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_max * 1.05).map_err(text)?;
         let mut mesh = chart.configure_mesh();
         if font {
-            mesh.x_desc("policy updates").y_desc("episode length").label_style((FONT, 15));
+            mesh.x_desc(x_name).y_desc("episode length").label_style((FONT, 15));
+            // updates and lengths are counts: integer labels (`20000`, not `20000.0`)
+            mesh.x_label_formatter(&|v| format!("{v:.0}"));
+            mesh.y_label_formatter(&|v| format!("{v:.0}"));
         } else {
             mesh.x_labels(0).y_labels(0);
         }
@@ -234,7 +249,10 @@ fn grid_panel<'a, 'b>(
 }
 
 /// Trajectories (sequences of cells) over the regions of a grid (the paper's Figure 4): a
-/// circle marks each start, a cross each end.
+/// circle marks each start, a cross each end, a dot each cell visited. Each step is drawn as
+/// an arrow shifted to the right of its direction, so a step back along the same edge (into a
+/// region and out again) is drawn beside the step forward, not over it; a step that stays
+/// draws a ring.
 pub fn grid_trajectories(
     path: &Path,
     title: &str,
@@ -248,10 +266,29 @@ pub fn grid_trajectories(
         for (i, cells) in trajectories.iter().enumerate() {
             let color = PALETTE[(i + 3) % PALETTE.len()];
             // a small offset per trajectory keeps overlapping paths apart
-            let off = (i as f64 / n - 0.5) * 0.3;
+            let off = (i as f64 / n - 0.5) * 0.2;
             let pts: Vec<(f64, f64)> =
                 cells.iter().map(|&(x, y)| (x as f64 + off, y as f64 + off)).collect();
-            chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(text)?;
+            for step in trajectory_steps(&pts) {
+                match step {
+                    Step::Stay(p) => {
+                        chart
+                            .draw_series([Circle::new(p, 7, color.stroke_width(1))])
+                            .map_err(text)?;
+                    }
+                    Step::Move { line, head } => {
+                        chart
+                            .draw_series([
+                                PathElement::new(line.to_vec(), color.stroke_width(2)),
+                                PathElement::new(head.to_vec(), color.stroke_width(2)),
+                            ])
+                            .map_err(text)?;
+                    }
+                }
+            }
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 2, color.filled())))
+                .map_err(text)?;
             if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
                 chart.draw_series([Circle::new(first, 5, color.filled())]).map_err(text)?;
                 chart.draw_series([Cross::new(last, 6, color.stroke_width(2))]).map_err(text)?;
@@ -259,6 +296,40 @@ pub fn grid_trajectories(
         }
         Ok(())
     })
+}
+
+/// How [`grid_trajectories`] draws one step of a path.
+#[derive(Clone, Debug, PartialEq)]
+enum Step {
+    /// The agent stayed at this point: a ring.
+    Stay((f64, f64)),
+    /// A move: the line, shifted to the right of the direction of travel, and an arrowhead
+    /// (three points, the tip in the middle) just past its midpoint.
+    Move { line: [(f64, f64); 2], head: [(f64, f64); 3] },
+}
+
+/// The steps of a path in data coordinates.
+fn trajectory_steps(pts: &[(f64, f64)]) -> Vec<Step> {
+    pts.windows(2)
+        .map(|w| {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let len = (dx * dx + dy * dy).sqrt();
+            if len == 0.0 {
+                return Step::Stay((x0, y0));
+            }
+            let (ux, uy) = (dx / len, dy / len);
+            let (sx, sy) = (0.08 * uy, -0.08 * ux);
+            let line = [(x0 + sx, y0 + sy), (x1 + sx, y1 + sy)];
+            let (mx, my) = (
+                (line[0].0 + line[1].0) / 2.0 + 0.08 * ux,
+                (line[0].1 + line[1].1) / 2.0 + 0.08 * uy,
+            );
+            let (hx, hy) = (-0.12 * ux, -0.12 * uy);
+            let head = [(mx + hx - hy, my + hy + hx), (mx, my), (mx + hx + hy, my + hy - hx)];
+            Step::Move { line, head }
+        })
+        .collect()
 }
 
 /// Sub-policy arrow maps (the paper's Figure 3): one panel per automaton-state tuple, an
@@ -393,4 +464,26 @@ pub fn plane_trajectories(path: &Path, extent: f64, panels: &[PlanePanel]) -> Re
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 14, row 7: a step into a cell and the step back out are drawn side by side, not
+    /// over each other (the demo's optimal paths visit C and seemed to skip it).
+    #[test]
+    fn a_doubled_back_step_is_drawn_beside_the_step_forward() {
+        let steps = trajectory_steps(&[(1.0, 5.0), (1.0, 6.0), (1.0, 5.0), (1.0, 5.0)]);
+        let (Step::Move { line: up, .. }, Step::Move { line: down, .. }) = (&steps[0], &steps[1])
+        else {
+            panic!("two moves: {steps:?}");
+        };
+        // up is drawn right of x = 1, down left of it: 0.16 apart
+        assert!((up[0].0 - 1.08).abs() < 1e-12 && (down[0].0 - 0.92).abs() < 1e-12, "{steps:?}");
+        assert_eq!(steps[2], Step::Stay((1.0, 5.0)));
+        // arrowheads point the way of travel
+        let Step::Move { head, .. } = &steps[0] else { unreachable!() };
+        assert!(head[1].1 > head[0].1 && head[1].1 > head[2].1, "{head:?}");
+    }
 }

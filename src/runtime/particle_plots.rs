@@ -17,7 +17,8 @@ pub const TRAJECTORIES: usize = 6;
 pub fn write(dir: &Path) -> Result<()> {
     let curve = read_curve(dir)?;
     let title = curve.label.clone();
-    plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])?;
+    let x_name = super::train::RunKind::Ppo.x_axis();
+    plot::learning_curves_over(&dir.join("learning_curve.png"), &title, x_name, &[curve])?;
     let mut trainer = open_run(dir)?;
     let th = trainer.threshold();
     let panels: Vec<PlanePanel> = (0..TRAJECTORIES)

@@ -535,6 +535,38 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
     Ok(plot::Curve { label, points })
 }
 
+/// Which learner wrote a run directory: its metrics' `updates` count Q-learning updates or
+/// PPO iterations, which do not share an axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunKind {
+    /// A grid run (Q-learning): `updates` are Q-learning updates.
+    Grid,
+    /// A particle run (PPO): `updates` are iterations.
+    Ppo,
+}
+
+impl RunKind {
+    /// The learner of the run in `dir`: PPO runs hold `checkpoint.json`, grid runs
+    /// `qtable.json`; `None` for neither.
+    pub fn of(dir: &Path) -> Option<RunKind> {
+        if dir.join("checkpoint.json").exists() {
+            Some(RunKind::Ppo)
+        } else if dir.join("qtable.json").exists() {
+            Some(RunKind::Grid)
+        } else {
+            None
+        }
+    }
+
+    /// The name of the learning curve's x axis.
+    pub fn x_axis(self) -> &'static str {
+        match self {
+            RunKind::Grid => "policy updates (Q-learning)",
+            RunKind::Ppo => "PPO iterations",
+        }
+    }
+}
+
 /// What a run directory's `summary.json` says was trained: `main (hierarchical)`.
 pub fn run_kind(dir: &Path) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;

@@ -65,10 +65,15 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
                     times[times.len() / 2] * 1e3
                 ),
             )?;
-            curves.push(tlc::plot::pool(&format!("{variant} ({} seeds)", args.seeds), &runs));
+            let seeds =
+                if args.seeds == 1 { "1 seed".into() } else { format!("{} seeds", args.seeds) };
+            curves.push(tlc::plot::pool(&format!("{variant} ({seeds})"), &runs));
         }
         let figure = dir.join(format!("learning_curves_{setting}.png"));
-        let title = format!("Grid, {setting} settings: episode length (mean ± std over seeds)");
+        // the band is the pooled std over every episode of the seeds (`tlc::plot::pool`)
+        let title = format!(
+            "Grid, {setting} settings: episode length (mean over seeds ± std over their episodes)"
+        );
         tlc::plot::learning_curves(&figure, &title, &curves)?;
     }
     print_line(
