@@ -16,8 +16,8 @@ fn oracle() -> PathBuf {
 }
 
 fn hoa_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
+    for entry in read_dir(dir) {
+        let path = entry.path();
         if path.is_dir() {
             hoa_files(&path, out);
         } else if path.extension().is_some_and(|e| e == "hoa") {
@@ -33,7 +33,28 @@ fn parse(name: &str, text: &str) -> Vec<HoaAutomaton> {
 
 fn feature(name: &str) -> Vec<HoaAutomaton> {
     let path = oracle().join("hoa-features").join(name);
-    parse(name, &std::fs::read_to_string(&path).unwrap())
+    parse(name, &read(&path))
+}
+
+/// The text of `path`; a failure names the file.
+#[track_caller]
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+/// The entries of the directory `dir`; a failure names it.
+#[track_caller]
+fn read_dir(dir: &Path) -> Vec<std::fs::DirEntry> {
+    std::fs::read_dir(dir)
+        .and_then(|d| d.collect::<std::io::Result<Vec<_>>>())
+        .unwrap_or_else(|e| panic!("cannot list {}: {e}", dir.display()))
+}
+
+/// A file's name, for messages.
+fn name_of(path: &Path) -> &str {
+    path.file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_else(|| panic!("{} has no UTF-8 name", path.display()))
 }
 
 #[track_caller]
@@ -69,16 +90,19 @@ fn every_oracle_file_parses() {
     assert!(files.len() >= 440, "only {} HOA files under {}", files.len(), oracle().display());
     let mut automata = 0;
     for path in &files {
-        let name = path.file_name().unwrap().to_str().unwrap();
-        let text = std::fs::read_to_string(path).unwrap();
+        let name = name_of(path);
+        let text = read(path);
         let parsed = parse(name, &text);
         assert!(!parsed.is_empty(), "{name}: no automaton");
         for a in &parsed {
             automata += 1;
             // Spot lists every state, in order, and its header is consistent with its body.
             let ids: Vec<u32> = a.body.iter().map(|s| s.id).collect();
-            assert_eq!(ids, (0..a.states.unwrap()).collect::<Vec<_>>(), "{name}");
-            assert_eq!(a.span.end, text[..a.span.end].rfind("--END--").unwrap() + 7, "{name}");
+            let states = a.states.unwrap_or_else(|| panic!("{name}: no States: header"));
+            assert_eq!(ids, (0..states).collect::<Vec<_>>(), "{name}");
+            let end =
+                text[..a.span.end].rfind("--END--").unwrap_or_else(|| panic!("{name}: no --END--"));
+            assert_eq!(a.span.end, end + 7, "{name}");
             assert!(matches!(a.version.as_str(), "v1" | "v1.1"), "{name}");
         }
     }
@@ -443,17 +467,17 @@ fn fixtures() -> PathBuf {
 
 #[test]
 fn every_invalid_fixture_renders_as_its_golden() {
-    let mut inputs: Vec<PathBuf> = std::fs::read_dir(fixtures())
-        .unwrap()
-        .map(|e| e.unwrap().path())
+    let mut inputs: Vec<PathBuf> = read_dir(&fixtures())
+        .into_iter()
+        .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|e| e == "hoa"))
         .collect();
     inputs.sort();
     assert!(inputs.len() >= 20, "fixtures missing from {}", fixtures().display());
     let mut failures = Vec::new();
     for input in &inputs {
-        let name = input.file_name().unwrap().to_str().unwrap();
-        let text = std::fs::read_to_string(input).unwrap();
+        let name = name_of(input);
+        let text = read(input);
         let rendered = match parse_hoa(&Source::new(name, text)) {
             Ok(_) => {
                 failures.push(format!("{name} was accepted"));
@@ -463,9 +487,9 @@ fn every_invalid_fixture_renders_as_its_golden() {
         };
         common::check_golden(input, &rendered, &mut failures);
     }
-    let orphans: Vec<_> = std::fs::read_dir(fixtures())
-        .unwrap()
-        .map(|e| e.unwrap().path())
+    let orphans: Vec<_> = read_dir(&fixtures())
+        .into_iter()
+        .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|e| e == "err") && !p.with_extension("hoa").exists())
         .collect();
     assert!(orphans.is_empty(), "golden files without input: {orphans:?}");
@@ -509,7 +533,7 @@ fn no_input_makes_the_parser_panic() {
         "implicit_labels_trans_acc_generalized_buchi_Hi.hoa",
         "quoted_ap_names_escapes.hoa",
     ] {
-        let text = std::fs::read_to_string(oracle().join("hoa-features").join(name)).unwrap();
+        let text = read(&oracle().join("hoa-features").join(name));
         let cuts: Vec<usize> = (0..=text.len()).filter(|&k| text.is_char_boundary(k)).collect();
         for &k in &cuts {
             let inputs = std::iter::once(text[..k].to_string())

@@ -639,9 +639,9 @@ fn check_not_mixed(
         return Ok(());
     };
     let pred_text = &source.text()[pred_span.start..pred_span.end];
-    let suggestion = match &l.preds[p.index()].name {
-        Some(name) => format!("task {name}_task = F {name};"),
-        None => format!("task reached = F ({pred_text});"),
+    let (shown, suggestion) = match &l.preds[p.index()].name {
+        Some(name) => (name.clone(), format!("task {name}_task = F {name};")),
+        None => (pred_text.to_string(), format!("task reached = F ({pred_text});")),
     };
     Err(Error::at(
         ErrorKind::MixedTask,
@@ -652,8 +652,13 @@ fn check_not_mixed(
     )
     .with_note(task_span, "a task")
     .with_help(format!(
-        "a hierarchical task's atoms are all tasks: wrap the predicate in a task of its own, \
-         e.g. `{suggestion}`, and use that task here"
+        "a hierarchical task's atoms are all tasks, and a task atom holds at step t when that \
+         task is satisfied by s_0 … s_t (for good, once it is): no task means `{shown}` holds \
+         now. `{suggestion}` means `{shown}` has held at some step so far; using it here keeps \
+         the meaning only where `{shown}` is positive with nothing else due at the same step \
+         (as in `F {shown}` or `F ({shown} & F child)`) and changes it elsewhere (in \
+         `F (child & {shown})` it would no longer have to hold when `child` is done). \
+         Otherwise write this task flat, over predicates only"
     )))
 }
 

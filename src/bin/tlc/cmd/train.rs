@@ -57,17 +57,27 @@ fn grid(args: &TrainArgs) -> Result<Outcome> {
     print_line(
         &mut std::io::stdout().lock(),
         &format!(
-            "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, optimality gap {:.2} (run in {})",
+            "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, optimality gap {} (run in {})",
             summary.task,
             summary.success_rate,
             summary.episodes,
             summary.episode_length_mean,
             summary.episode_length_std,
-            summary.optimality_gap_mean,
+            gap(summary.optimality_gap_mean),
             args.out
         ),
     )?;
     Ok(Outcome::Yes)
+}
+
+/// The optimality gap as the console shows it: `–` when no episode succeeded (JSON has
+/// `null`), never `NaN`.
+fn gap(g: f64) -> String {
+    if g.is_finite() {
+        format!("{g:.2}")
+    } else {
+        "– (no successful episode)".to_string()
+    }
 }
 
 fn particle(args: &TrainArgs) -> Result<Outcome> {
@@ -161,6 +171,15 @@ fn describe(s: &PpoSummary, dir: &str) -> String {
 }
 
 pub fn eval(args: &EvalArgs, out: &mut impl Write) -> Result<Outcome> {
+    if tlc::runtime::train::RunKind::of(Path::new(&args.run))
+        == Some(tlc::runtime::train::RunKind::Grid)
+    {
+        return Err(Error::new(
+            ErrorKind::Usage,
+            format!("`{}` is a grid run: `tlc eval` evaluates PPO runs", args.run),
+        )
+        .with_help("a grid run's evaluation is its summary.json (greedy episodes from random starts, with their optimal lengths); train again with eval_episodes = N for more"));
+    }
     let summary = ppo_train::evaluate(Path::new(&args.run), args.episodes)?;
     let line = if args.json {
         serde_json::to_string(&summary).expect("summaries serialize")

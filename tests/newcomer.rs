@@ -1,0 +1,105 @@
+//! Newcomer friction (issue 14, row 13): the console never prints NaN, `tlc eval` on a grid
+//! run says it is for PPO runs, `tlc plot` does not put grid updates and PPO iterations on one
+//! axis. (The mixed-task hint is `fixtures/errors/mixed_task.err`.)
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tlc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tlc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("tlc runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tlc-newcomer-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a scratch directory");
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("UTF-8 temporary paths")
+}
+
+/// A grid run of `spec` with few updates in `dir/run`; its console line.
+fn grid_run(dir: &Path, spec: &str) -> (PathBuf, String) {
+    let cfg = dir.join("small.toml");
+    std::fs::write(&cfg, "[q]\nupdates = 2000\nlog_every = 1000\n").expect("config written");
+    let run = dir.join("run");
+    let o = tlc(&["train", "--env", "grid", "--fsa", spec, "--config", s(&cfg), "--out", s(&run)]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    (run, String::from_utf8_lossy(&o.stdout).into_owned())
+}
+
+#[test]
+fn no_successful_episode_prints_a_dash_not_nan() {
+    let d = scratch("gap");
+    let spec = d.join("unreachable.tl");
+    std::fs::write(&spec, "var x, y; pred goal = x > 100; task main = F goal;").unwrap();
+    let (run, line) = grid_run(&d, s(&spec));
+    assert!(line.contains("optimality gap – (no successful episode)"), "{line}");
+    assert!(!line.contains("NaN"), "{line}");
+    let summary = std::fs::read_to_string(run.join("summary.json")).unwrap();
+    assert!(summary.contains("\"optimality_gap_mean\": null"), "{summary}");
+}
+
+#[test]
+fn eval_of_a_grid_run_says_it_is_for_ppo_runs() {
+    let d = scratch("eval");
+    let (run, _) = grid_run(&d, "fixtures/specs/grid.tl");
+    let o = tlc(&["eval", s(&run)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("is a grid run: `tlc eval` evaluates PPO runs"), "{err}");
+    assert!(err.contains("summary.json") && !err.contains("unknown field"), "{err}");
+}
+
+#[test]
+fn plot_refuses_to_mix_grid_and_ppo_runs() {
+    let d = scratch("mix");
+    let (grid, _) = grid_run(&d, "fixtures/specs/grid.tl");
+    // a PPO run directory: its metrics count iterations (only the kind matters here)
+    let ppo = d.join("ppo");
+    std::fs::create_dir_all(&ppo).unwrap();
+    std::fs::copy(grid.join("metrics.csv"), ppo.join("metrics.csv")).unwrap();
+    std::fs::write(ppo.join("checkpoint.json"), "{}").unwrap();
+    let out = d.join("mixed.png");
+    let o = tlc(&["plot", s(&grid), s(&ppo), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("do not share an axis") && err.contains("separate figures"), "{err}");
+    assert!(!out.exists());
+    let o = tlc(&["plot", s(&ppo), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// The README's config listings are the defaults, field for field: the grid's (after "Every
+/// config field has the paper's value by default") and PPO's (after "each documented on its
+/// field").
+#[test]
+fn the_readme_lists_every_config_field_with_its_default() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    let block = |after: &str| {
+        let at = readme.find(after).unwrap_or_else(|| panic!("README: no `{after}`"));
+        let start = at + readme[at..].find("```toml\n").expect("a toml block") + 8;
+        let end = start + readme[start..].find("```").expect("its end");
+        readme[start..end].to_string()
+    };
+    let grid = block("Every config field has the paper's value by default");
+    let parsed = tlc::runtime::train::GridConfig::from_toml("README", &grid)
+        .unwrap_or_else(|e| panic!("{}", e.render()));
+    assert_eq!(parsed, tlc::runtime::train::GridConfig::default());
+    let ppo = block("each documented on its field");
+    let parsed = tlc::runtime::ppo_train::PpoConfig::from_toml("README", &ppo)
+        .unwrap_or_else(|e| panic!("{}", e.render()));
+    assert_eq!(parsed, tlc::runtime::ppo_train::PpoConfig::default());
+    // every field is listed (commented-out optional ones count)
+    let json = serde_json::to_value(tlc::runtime::ppo_train::PpoConfig::default()).unwrap();
+    for field in json.as_object().unwrap().keys() {
+        assert!(ppo.contains(&format!("{field} =")) || field == "mdp", "README lacks `{field}`");
+    }
+}
