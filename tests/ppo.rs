@@ -180,7 +180,11 @@ fn divergence_stops_with_an_error_and_keeps_the_last_good_checkpoint() {
     assert_eq!(e.kind(), tlc::ErrorKind::Diverged);
     let saved = String::from_utf8(read(&d, "checkpoint.json")).unwrap();
     assert!(!saved.is_empty());
-    assert!(!d.join(".checkpoint.json.tmp").exists());
+    let names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.contains(".tmp")), "a temporary file is left: {names:?}");
     // the kept checkpoint is a good one: it loads and evaluates
     let s = evaluate(&d, 2).unwrap();
     assert!(s.iterations >= 1 && s.iterations < 20, "{s:?}");
