@@ -163,27 +163,32 @@ fn grid_results_reach_the_optimum() {
     }
 }
 
-/// Issue 14, row 1: a task with an avoid region (`fixtures/specs/avoid.tl`) reaches 100% at
-/// the optimal length with the shipped configs/grid-shortest.toml over 3 seeds, and the
-/// paper's reward (learning rate 1) now finishes too: before the trap penalty its greedy
-/// policy walked into the wall from half the starts (0.50 success).
+/// Issue 14, row 1: tasks with an avoid region (`fixtures/specs/avoid.tl`, and the stricter
+/// hierarchy `avoid_hierarchical.tl`, whose way from A to B goes round the wall) reach 100% at
+/// the optimal length with the shipped configs/grid-shortest.toml over 3 seeds (before it was
+/// changed: 0% on the hierarchy, the greedy policy standing still); and the paper's reward
+/// (learning rate 1) now finishes the flat one: before the trap penalty its greedy policy
+/// walked into the wall from half the starts (0.50 success).
 #[test]
-fn the_avoid_task_reaches_the_optimum_and_the_paper_reward_no_longer_pays_for_the_trap() {
+fn the_avoid_tasks_reach_the_optimum_and_the_paper_reward_no_longer_pays_for_the_trap() {
     let shipped =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/grid-shortest.toml");
     let paper = config("[mdp]\nreward = \"paper\"\n[q]\nlearning_rate = 1.0\n");
-    for (cfg, seeds, gap) in
-        [(shipped.as_path(), ["0", "1", "2"].as_slice(), 0.0), (&paper, &["0"], 0.1)]
-    {
+    let runs = [
+        (shipped.as_path(), "avoid", ["0", "1", "2"].as_slice(), 0.0),
+        (shipped.as_path(), "avoid_hierarchical", &["0", "1", "2"], 0.0),
+        (&paper, "avoid", &["0"], 0.1),
+    ];
+    for (cfg, spec, seeds, gap) in runs {
         for &seed in seeds {
-            let out = dir(&format!("avoid-{}-{seed}", cfg.display().to_string().len()));
-            let args = ["train", "--env", "grid", "--fsa", "fixtures/specs/avoid.tl", "--config"];
-            let mut args = args.to_vec();
+            let out = dir(&format!("{spec}-{}-{seed}", cfg.display().to_string().len()));
+            let spec_path = format!("fixtures/specs/{spec}.tl");
+            let mut args = vec!["train", "--env", "grid", "--fsa", &spec_path, "--config"];
             args.extend([cfg.to_str().unwrap(), "--seed", seed, "--out", out.to_str().unwrap()]);
             let o = tlc(&args);
             assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
             let s = summary(&out);
-            assert_eq!(s["success_rate"], 1.0, "{} seed {seed}", cfg.display());
+            assert_eq!(s["success_rate"], 1.0, "{spec} with {} seed {seed}", cfg.display());
             assert!(s["optimality_gap_mean"].as_f64().unwrap() <= gap, "{s}");
         }
     }

@@ -50,13 +50,22 @@ fn step(
     (t.reward, t.end.terminated, t.success, (m.env().cell(), m.automaton_states().to_vec()))
 }
 
+/// How a greedy episode ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Outcome {
+    Accepted,
+    Trap,
+    /// Still going at the horizon: the policy hovers.
+    Horizon,
+}
+
 /// The optimal greedy policy by value iteration (γ = 0.99, no horizon: the target Q-learning
 /// estimates, which bootstraps at truncation), then each start's greedy episode within the
 /// horizon: (start, success, shortest).
 fn optimal_policy_outcomes(
     m: &mut Mdp<Grid>,
     horizon: usize,
-) -> Vec<((i64, i64), bool, Option<usize>)> {
+) -> Vec<((i64, i64), Outcome, Option<usize>)> {
     let x = explicit(m);
     let q = |v: &[f64], s: usize, a: usize| {
         let (r, j, _) = x.edges[s][a];
@@ -86,18 +95,17 @@ fn optimal_policy_outcomes(
             // the starts are the first states of `explicit`, in order
             assert_eq!(x.keys[i].0, start);
             let mut s = i;
-            let mut success = false;
+            let mut outcome = Outcome::Horizon;
             for _ in 0..horizon {
-                let a = greedy(s);
-                match x.edges[s][a] {
+                match x.edges[s][greedy(s)] {
                     (_, Some(j), _) => s = j,
                     (_, None, trapped) => {
-                        success = !trapped;
+                        outcome = if trapped { Outcome::Trap } else { Outcome::Accepted };
                         break;
                     }
                 }
             }
-            (start, success, qlearn::shortest(m, start, &mut rng))
+            (start, outcome, qlearn::shortest(m, start, &mut rng))
         })
         .collect()
 }
@@ -147,8 +155,9 @@ fn explicit(m: &mut Mdp<Grid>) -> Explicit {
 /// γ·W(s') for every other action a.
 #[test]
 fn entering_the_trap_is_the_worst_return_under_every_reward() {
-    let art = artifact("fixtures/specs/avoid.tl");
-    for (name, reward) in rewards() {
+    for (spec, (name, reward)) in specs().into_iter().flat_map(|s| rewards().map(|r| (s, r))) {
+        let art = artifact(spec);
+        let name = format!("{spec}: {name}");
         for settings in variants(reward) {
             let mut m = mdp(&art, settings);
             let x = explicit(&mut m);
@@ -187,6 +196,11 @@ fn entering_the_trap_is_the_worst_return_under_every_reward() {
     }
 }
 
+/// The avoid task, flat and as a hierarchy (whose root has the trap).
+fn specs() -> [&'static str; 2] {
+    ["fixtures/specs/avoid.tl", "fixtures/specs/avoid_hierarchical.tl"]
+}
+
 fn rewards() -> [(&'static str, Reward); 4] {
     [
         ("paper", Reward::Paper),
@@ -203,24 +217,47 @@ fn variants(reward: Reward) -> Vec<Settings> {
     vec![d, Settings { rho_max: 1.0, ..d }, Settings { w: 1.0, rho_max: 2.0, ..d }]
 }
 
+/// From every start that can accept, the optimal policy of every reward never ends in the trap
+/// and, but for one case, reaches acceptance. The exception is not the trap: on the
+/// hierarchical avoid task with the paper's reward at its defaults (w 0.2, ρ_max 100), the
+/// optimum hovers next to A, as equation 11 allows (README: hovering can beat finishing). From
+/// (0, 0) hovering is worth −0.1/(1 − γ) = −10, and entering A, then going round the wall to B,
+/// −13.4. Its failures are checked to be exactly that case, so the test still fails when it
+/// changes.
 #[test]
 fn every_rewards_optimal_policy_reaches_acceptance_on_the_avoid_task() {
-    let art = artifact("fixtures/specs/avoid.tl");
     let mut failures = Vec::new();
-    for (name, reward) in rewards() {
+    let mut hovering = Vec::new();
+    for (spec, (name, reward)) in specs().into_iter().flat_map(|s| rewards().map(|r| (s, r))) {
+        let art = artifact(spec);
+        let label = format!("{spec}: {name}");
         for settings in variants(reward) {
-            let name = format!("{name} (w {}, rho_max {})", settings.w, settings.rho_max);
+            let label = format!("{label} (w {}, rho_max {})", settings.w, settings.rho_max);
             let mut m = mdp(&art, settings);
             let outcomes = optimal_policy_outcomes(&mut m, settings.horizon);
-            let reachable = outcomes.iter().filter(|o| o.2.is_some()).count();
-            let reached = outcomes.iter().filter(|o| o.2.is_some() && o.1).count();
+            let reachable: Vec<_> = outcomes.iter().filter(|o| o.2.is_some()).collect();
+            let reached = reachable.iter().filter(|o| o.1 == Outcome::Accepted).count();
             eprintln!(
-                "{name}: optimal policy reaches acceptance from {reached} of {reachable} starts"
+                "{label}: optimal policy reaches acceptance from {reached} of {} starts",
+                reachable.len()
             );
-            for o in outcomes.iter().filter(|o| o.2.is_some() && !o.1) {
-                failures.push(format!("{name}: from {:?}", o.0));
+            for o in reachable {
+                match o.1 {
+                    Outcome::Accepted => {}
+                    Outcome::Trap => {
+                        failures.push(format!("{label}: into the trap from {:?}", o.0))
+                    }
+                    Outcome::Horizon => hovering.push((spec, name, settings, o.0)),
+                }
             }
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
+    let known = |&(spec, name, settings, _): &(&str, &str, Settings, (i64, i64))| {
+        spec.ends_with("avoid_hierarchical.tl")
+            && name == "paper"
+            && settings == Settings { reward: Reward::Paper, ..Settings::default() }
+    };
+    let unknown: Vec<_> = hovering.iter().filter(|h| !known(h)).collect();
+    assert!(unknown.is_empty(), "optimal policies that hover: {unknown:?}");
 }

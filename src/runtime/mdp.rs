@@ -46,7 +46,8 @@
 //!   giving up elsewhere.
 //!
 //! The hovering problem of the paper's reward remains (its dense term can make staying near a
-//! region worth more than finishing; `configs/grid-shortest.toml` uses `acceptance`). Only the
+//! region worth more than finishing; `configs/grid-shortest.toml` uses `acceptance` with w =
+//! 0 and optimistic Q-values, which also finds its way round a region to avoid). Only the
 //! root's trap counts: a child task in its trap does not end the episode.
 
 use rand::rngs::StdRng;

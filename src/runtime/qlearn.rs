@@ -30,6 +30,10 @@ pub struct QConfig {
     pub updates: u64,
     /// Updates between two rows of metrics.
     pub log_every: u64,
+    /// The value every Q-value starts at (the paper: 0). A value above every return
+    /// ("optimism in the face of uncertainty") makes the greedy policy try each action until
+    /// its value is learned; see configs/grid-shortest.toml.
+    pub initial: f64,
 }
 
 impl Default for QConfig {
@@ -42,6 +46,7 @@ impl Default for QConfig {
             epsilon_steps: 200_000,
             updates: 150_000,
             log_every: 5_000,
+            initial: 0.0,
         }
     }
 }
@@ -61,6 +66,9 @@ impl QConfig {
             if !(0.0..=1.0).contains(&v) {
                 return bad(f, "must be in [0, 1]");
             }
+        }
+        if !self.initial.is_finite() {
+            return bad("initial", "must be a finite number");
         }
         if self.updates == 0 || self.log_every == 0 || self.epsilon_steps == 0 {
             return bad("updates", "updates, log_every and epsilon_steps must be positive");
@@ -86,8 +94,13 @@ pub struct QTable {
 impl QTable {
     /// A zero table for a grid of side `size` and automata of the given sizes.
     pub fn new(size: usize, automaton_sizes: &[usize]) -> QTable {
+        QTable::filled(size, automaton_sizes, 0.0)
+    }
+
+    /// A table whose every value is `value`.
+    pub fn filled(size: usize, automaton_sizes: &[usize], value: f64) -> QTable {
         let states = size * size * automaton_sizes.iter().product::<usize>();
-        QTable { size, radix: automaton_sizes.to_vec(), values: vec![[0.0; ACTIONS]; states] }
+        QTable { size, radix: automaton_sizes.to_vec(), values: vec![[value; ACTIONS]; states] }
     }
 
     /// The index of a state.
@@ -198,7 +211,7 @@ pub fn train(
 ) -> Result<(QTable, Vec<MetricsRow>)> {
     config.check()?;
     let mut rng = StdRng::seed_from_u64(seed);
-    let mut q = QTable::new(mdp.env().size() as usize, &mdp.automaton_sizes());
+    let mut q = QTable::filled(mdp.env().size() as usize, &mdp.automaton_sizes(), config.initial);
     let mut rows = Vec::new();
     let (mut lengths, mut returns, mut successes) = (Vec::new(), Vec::new(), 0usize);
     mdp.reset(&mut rng);
