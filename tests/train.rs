@@ -163,8 +163,9 @@ fn grid_results_reach_the_optimum() {
     }
 }
 
-/// Issue 14, row 1: tasks with an avoid region (`fixtures/specs/avoid.tl`, and the stricter
-/// hierarchy `avoid_hierarchical.tl`, whose way from A to B goes round the wall) reach 100% at
+/// Issue 14, row 1: tasks with an avoid region (`fixtures/specs/avoid.tl`, the stricter
+/// hierarchy `avoid_hierarchical.tl`, whose way from A to B goes round the wall, and
+/// `avoid_child.tl`, whose sub-task has the trap) reach 100% at
 /// the optimal length with the shipped configs/grid-shortest.toml over 3 seeds (before it was
 /// changed: 0% on the hierarchy, the greedy policy standing still); and the paper's reward
 /// (learning rate 1) now finishes the flat one: before the trap penalty its greedy policy
@@ -177,6 +178,7 @@ fn the_avoid_tasks_reach_the_optimum_and_the_paper_reward_no_longer_pays_for_the
     let runs = [
         (shipped.as_path(), "avoid", ["0", "1", "2"].as_slice(), 0.0),
         (shipped.as_path(), "avoid_hierarchical", &["0", "1", "2"], 0.0),
+        (shipped.as_path(), "avoid_child", &["0", "1", "2"], 0.0),
         (&paper, "avoid", &["0"], 0.1),
     ];
     for (cfg, spec, seeds, gap) in runs {

@@ -196,9 +196,14 @@ fn entering_the_trap_is_the_worst_return_under_every_reward() {
     }
 }
 
-/// The avoid task, flat and as a hierarchy (whose root has the trap).
-fn specs() -> [&'static str; 2] {
-    ["fixtures/specs/avoid.tl", "fixtures/specs/avoid_hierarchical.tl"]
+/// The avoid task, flat, as a hierarchy whose root has the trap, and as one whose sub-task has
+/// it (the root then fails without a trap of its own).
+fn specs() -> [&'static str; 3] {
+    [
+        "fixtures/specs/avoid.tl",
+        "fixtures/specs/avoid_hierarchical.tl",
+        "fixtures/specs/avoid_child.tl",
+    ]
 }
 
 fn rewards() -> [(&'static str, Reward); 4] {
@@ -219,11 +224,12 @@ fn variants(reward: Reward) -> Vec<Settings> {
 
 /// From every start that can accept, the optimal policy of every reward never ends in the trap
 /// and, but for one case, reaches acceptance. The exception is not the trap: on the
-/// hierarchical avoid task with the paper's reward at its defaults (w 0.2, ρ_max 100), the
-/// optimum hovers next to A, as equation 11 allows (README: hovering can beat finishing). From
-/// (0, 0) hovering is worth −0.1/(1 − γ) = −10, and entering A, then going round the wall to B,
-/// −13.4. Its failures are checked to be exactly that case, so the test still fails when it
-/// changes.
+/// hierarchies with the paper's reward at its defaults (w 0.2, ρ_max 100), the optimum hovers
+/// next to a region from some starts, as equation 11 allows (README: hovering can beat
+/// finishing): on avoid_hierarchical.tl from every start (from (0, 0) hovering is worth
+/// −0.1/(1 − γ) = −10, and entering A, then going round the wall to B, −13.4), on
+/// avoid_child.tl from 1 of 64. Its failures are checked to be exactly that case, so the test
+/// fails when another appears.
 #[test]
 fn every_rewards_optimal_policy_reaches_acceptance_on_the_avoid_task() {
     let mut failures = Vec::new();
@@ -254,7 +260,7 @@ fn every_rewards_optimal_policy_reaches_acceptance_on_the_avoid_task() {
     }
     assert!(failures.is_empty(), "{failures:?}");
     let known = |&(spec, name, settings, _): &(&str, &str, Settings, (i64, i64))| {
-        spec.ends_with("avoid_hierarchical.tl")
+        !spec.ends_with("/avoid.tl")
             && name == "paper"
             && settings == Settings { reward: Reward::Paper, ..Settings::default() }
     };

@@ -20,7 +20,7 @@
 //!   state for another non-trap state] + γ·Φ(s̃') − Φ(s̃), with Φ(s̃) = w·ρ(s, D) computed from
 //!   s̃'s own automaton states (D^q flat, D^{q_C} hierarchical), and Φ = 0 once the root accepts.
 //!
-//! An episode ends when the root accepts (success), when the root enters its trap (failure;
+//! An episode ends when the root accepts (success), when the root fails (its trap, or see below;
 //! switchable), or at the horizon (truncated).
 //!
 //! **Failing never pays (a deliberate departure; the paper is silent).** Equations 7 and 11
@@ -47,8 +47,13 @@
 //!
 //! The hovering problem of the paper's reward remains (its dense term can make staying near a
 //! region worth more than finishing; `configs/grid-shortest.toml` uses `acceptance` with w =
-//! 0 and optimistic Q-values, which also finds its way round a region to avoid). Only the
-//! root's trap counts: a child task in its trap does not end the episode.
+//! 0 and optimistic Q-values, which also finds its way round a region to avoid).
+//!
+//! "The trap" here is failure: the root in its trap, or in a state from which it can no longer
+//! accept because a sub-task it needs can no longer accept (`main = F safe & F b` with `safe`
+//! in its trap; [`Mdp::root_failed`]). Failure ends the episode when `end_on_trap` (SPEC 7:
+//! "an automaton enters its trap"; a sub-task in its trap that the root does not need, as in
+//! `F a | F b`, does not end it).
 
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
@@ -186,6 +191,13 @@ pub struct Mdp<E: Env> {
     /// states that cannot accept count 0, they end the episode or never progress).
     distance: Vec<Vec<u32>>,
     settings: Settings,
+    /// By position in `order`, whether that automaton can no longer accept.
+    failed: Vec<bool>,
+    /// Whether an automaton (by position) in a state, with the children whose flags are known
+    /// (bits) and their values, can no longer accept.
+    failed_cache: FxHashMap<(u32, u32, u32, u32), bool>,
+    /// −R, the least reward of any step of the paper's reward.
+    lowest_reward: f64,
     /// The reward of the step entering the root's trap when that ends the episode (paper).
     trap_reward: f64,
     /// Φ of a state whose root is in its trap (shaped rewards).
@@ -288,6 +300,9 @@ impl<E: Env> Mdp<E> {
             potential: 0.0,
             distance,
             settings,
+            failed: vec![false; n],
+            failed_cache: FxHashMap::default(),
+            lowest_reward: -lowest_reward,
             trap_reward,
             trap_potential,
             steps: 0,
@@ -352,6 +367,7 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
+        self.update_failed();
         self.potential = self.phi().0;
     }
 
@@ -366,9 +382,48 @@ impl<E: Env> Mdp<E> {
         self.tasks[self.order[last]].automaton.is_accepting(states[last])
     }
 
-    fn root_in_trap(&self) -> bool {
-        let last = self.order.len() - 1;
-        self.tasks[self.order[last]].automaton.trap() == Some(self.states[last])
+    /// Whether the root can no longer accept (its trap, or a state from which acceptance
+    /// needs a sub-task that can no longer accept): the episode has failed.
+    pub fn root_failed(&self) -> bool {
+        self.failed[self.order.len() - 1]
+    }
+
+    /// Which automata can no longer accept, bottom-up: a task over predicates when it is in
+    /// its trap (in a minimal automaton every other state can still accept); a task over
+    /// tasks when no accepting state is reachable on letters that keep each child that can no
+    /// longer accept false and each child that accepts true (co-safe tasks accept for good).
+    fn update_failed(&mut self) {
+        for i in 0..self.order.len() {
+            let task = &self.tasks[self.order[i]];
+            let q = self.states[i];
+            if task.automaton.trap() == Some(q) {
+                self.failed[i] = true;
+                continue;
+            }
+            let (mut known, mut value) = (0u32, 0u32);
+            for (bit, atom) in task.atoms.iter().enumerate() {
+                if let Atom::Task(c) = atom {
+                    let j = self.position[c.index()];
+                    if self.failed[j] {
+                        known |= 1 << bit;
+                    } else if self.tasks[c.index()].automaton.is_accepting(self.states[j]) {
+                        known |= 1 << bit;
+                        value |= 1 << bit;
+                    }
+                }
+            }
+            self.failed[i] = known != 0 && {
+                let key = (i as u32, q, known, value);
+                match self.failed_cache.get(&key) {
+                    Some(&f) => f,
+                    None => {
+                        let f = !can_accept(task, q, known, value);
+                        self.failed_cache.insert(key, f);
+                        f
+                    }
+                }
+            };
+        }
     }
 
     /// The observation handed to a learner: the environment's, then the automaton states as
@@ -480,9 +535,10 @@ impl<E: Env> Mdp<E> {
         self.states.iter_mut().for_each(|s| *s = 0);
         self.evaluate_predicates();
         self.move_automata();
+        self.update_failed();
         self.potential = self.phi().0;
         StepEnd {
-            terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_in_trap()),
+            terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_failed()),
             truncated: false,
         }
     }
@@ -494,10 +550,12 @@ impl<E: Env> Mdp<E> {
         self.steps += 1;
         self.evaluate_predicates();
         self.move_automata();
+        self.update_failed();
         let last = self.order.len() - 1;
         let root = &self.tasks[self.order[last]].automaton;
         let (q, q2) = (self.previous[last], self.states[last]);
-        let left = q2 != q && root.trap() != Some(q2);
+        // leaving for a state from which the root can no longer accept is no progress
+        let left = q2 != q && root.trap() != Some(q2) && !self.root_failed();
         let success = self.root_accepts();
         let sparse = match self.settings.reward {
             Reward::Paper if !self.hierarchical => false,
@@ -507,8 +565,10 @@ impl<E: Env> Mdp<E> {
         let sparse = f64::from(u8::from(sparse));
         let (dense, witness) = match self.settings.reward {
             // equation 7 is ρ itself; equation 11 weighs it by w
-            Reward::Paper if self.settings.end_on_trap && self.root_in_trap() => {
-                (self.trap_reward, None)
+            Reward::Paper if self.root_failed() => {
+                let r =
+                    if self.settings.end_on_trap { self.trap_reward } else { self.lowest_reward };
+                (r, None)
             }
             Reward::Paper => {
                 let (rho, lit) = self.dense_term(true);
@@ -524,7 +584,7 @@ impl<E: Env> Mdp<E> {
             }
         };
         let reward = sparse + dense;
-        let terminated = success || (self.settings.end_on_trap && self.root_in_trap());
+        let terminated = success || (self.settings.end_on_trap && self.root_failed());
         let truncated = !terminated && self.steps >= self.settings.horizon;
         Transition {
             reward,
@@ -543,7 +603,7 @@ impl<E: Env> Mdp<E> {
         if self.root_accepts() {
             return (0.0, None);
         }
-        if self.root_in_trap() {
+        if self.root_failed() {
             return (self.trap_potential, None);
         }
         let (rho, lit) = self.dense_term(false);
@@ -698,6 +758,29 @@ pub fn guard_rho(
         }
     }
     best.unwrap_or((-rho_max, None))
+}
+
+/// Whether `task` in state `q` can reach an accepting state on letters whose bits in `known`
+/// are `value` (breadth-first over its automaton).
+fn can_accept(task: &TaskAutomaton, q: u32, known: u32, value: u32) -> bool {
+    let a = &task.automaton;
+    let letters: Vec<u32> = (0..1u32 << task.atoms.len()).filter(|&l| l & known == value).collect();
+    let mut seen = vec![false; a.len()];
+    let mut queue = std::collections::VecDeque::from([q]);
+    seen[q as usize] = true;
+    while let Some(p) = queue.pop_front() {
+        if a.is_accepting(p) {
+            return true;
+        }
+        for &l in &letters {
+            let to = a.dfa().step(p, l);
+            if !seen[to as usize] {
+                seen[to as usize] = true;
+                queue.push_back(to);
+            }
+        }
+    }
+    false
 }
 
 /// Each state's distance to acceptance: the fewest steps on which at most one atom holds
