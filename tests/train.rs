@@ -163,6 +163,39 @@ fn grid_results_reach_the_optimum() {
     }
 }
 
+/// Issue 14, row 1: tasks with an avoid region (`fixtures/specs/avoid.tl`, the stricter
+/// hierarchy `avoid_hierarchical.tl`, whose way from A to B goes round the wall, and
+/// `avoid_child.tl`, whose sub-task has the trap) reach 100% at
+/// the optimal length with the shipped configs/grid-shortest.toml over 3 seeds (before it was
+/// changed: 0% on the hierarchy, the greedy policy standing still); and the paper's reward
+/// (learning rate 1) now finishes the flat one: before the trap penalty its greedy policy
+/// walked into the wall from half the starts (0.50 success).
+#[test]
+fn the_avoid_tasks_reach_the_optimum_and_the_paper_reward_no_longer_pays_for_the_trap() {
+    let shipped =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/grid-shortest.toml");
+    let paper = config("[mdp]\nreward = \"paper\"\n[q]\nlearning_rate = 1.0\n");
+    let runs = [
+        (shipped.as_path(), "avoid", ["0", "1", "2"].as_slice(), 0.0),
+        (shipped.as_path(), "avoid_hierarchical", &["0", "1", "2"], 0.0),
+        (shipped.as_path(), "avoid_child", &["0", "1", "2"], 0.0),
+        (&paper, "avoid", &["0"], 0.1),
+    ];
+    for (cfg, spec, seeds, gap) in runs {
+        for &seed in seeds {
+            let out = dir(&format!("{spec}-{}-{seed}", cfg.display().to_string().len()));
+            let spec_path = format!("fixtures/specs/{spec}.tl");
+            let mut args = vec!["train", "--env", "grid", "--fsa", &spec_path, "--config"];
+            args.extend([cfg.to_str().unwrap(), "--seed", seed, "--out", out.to_str().unwrap()]);
+            let o = tlc(&args);
+            assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+            let s = summary(&out);
+            assert_eq!(s["success_rate"], 1.0, "{spec} with {} seed {seed}", cfg.display());
+            assert!(s["optimality_gap_mean"].as_f64().unwrap() <= gap, "{s}");
+        }
+    }
+}
+
 #[test]
 fn runs_have_plots_and_the_reward_trace_adds_up_to_the_returns() {
     let cfg = config(SMALL);
@@ -253,4 +286,69 @@ fn demo_prints_the_table_and_writes_the_plots() {
         assert!(out.join(f).exists(), "{f}");
     }
     assert!(out.join("paper-flat-seed0/summary.json").exists());
+}
+
+/// Issue 14, row 3: a predicate that holds on every cell leaves no start cell: a clear error,
+/// exit 2, not a panic.
+#[test]
+fn a_predicate_true_on_every_cell_is_an_error_not_a_panic() {
+    let spec = dir("everywhere.tl");
+    std::fs::write(
+        &spec,
+        "var x, y; pred safe = x >= 0; pred goal = abs(x-8)+abs(y-8) < 0.5; task main = safe U goal;",
+    )
+    .unwrap();
+    let out = dir("everywhere");
+    let o = tlc(&[
+        "train",
+        "--env",
+        "grid",
+        "--fsa",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no start cell") && err.contains("`safe` holds on every cell"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+}
+
+/// Issue 14, row 9: evaluation keeps only what the plots need. With an unreachable goal and
+/// the longest horizon allowed, each evaluation path stops at the first repeated state (the
+/// greedy policy cycles from there), so it is never longer than the states; a longer horizon
+/// is refused, naming the limit.
+#[test]
+fn evaluation_memory_does_not_grow_with_the_horizon() {
+    use tlc::runtime::train::{GridConfig, MAX_HORIZON};
+    let text = "var x, y; pred goal = x > 100; task main = F goal;";
+    let spec = tlc::load_spec(&tlc::span::Source::new("unreachable.tl", text), &[]).unwrap();
+    let art = tlc::artifact::Artifact::compile(
+        &spec,
+        &[],
+        spec.root().unwrap(),
+        false,
+        tlc::automaton::DEFAULT_MAX_STATES,
+    )
+    .unwrap();
+    let mut run = GridConfig::default();
+    run.mdp.horizon = MAX_HORIZON;
+    run.q.updates = 2000;
+    run.q.log_every = 1000;
+    run.eval_episodes = 5;
+    let out = dir("long-horizon");
+    let summary =
+        tlc::runtime::train::train_grid(&art, art.root.index(), &run, &out, None, |_| {}).unwrap();
+    let states = 81 * 2;
+    for e in &summary.evaluation {
+        assert!(!e.success);
+        assert_eq!(e.length, MAX_HORIZON, "the episode still counts as running to the horizon");
+        assert!(e.path.len() <= states + 1, "{} cells kept", e.path.len());
+    }
+    let cfg = config(&format!("[mdp]\nhorizon = {}\n", MAX_HORIZON + 1));
+    let o = train_grid(&cfg, None, &dir("too-long"));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mdp.horizon: must be at most 100000"), "{err}");
 }

@@ -239,6 +239,16 @@ impl Artifact {
 
     /// Reads and validates an artifact; errors name the JSON path of what is wrong.
     pub fn from_json(source: &Arc<Source>) -> Result<Artifact> {
+        if source.text().trim().is_empty() {
+            return Err(Error::new(
+                ErrorKind::BadArtifact,
+                format!(
+                    "{}: the file is empty, where an artifact (JSON) was expected",
+                    source.name()
+                ),
+            )
+            .with_help("an artifact is what `tlc compile SPEC.tl -o fsa.json` writes"));
+        }
         let value: serde_json::Value = serde_json::from_str(source.text()).map_err(|e| {
             // serde_json counts lines from 1 and columns in bytes from 1
             let lines = source.text().split('\n').count();
@@ -382,7 +392,21 @@ impl Loader<'_> {
             };
             let lhs = self.expr(&p.lhs, &format!("{path}.lhs"), json.vars.len())?;
             let rhs = self.expr(&p.rhs, &format!("{path}.rhs"), json.vars.len())?;
-            preds.push(Predicate { name: p.name.clone(), lhs, op, rhs });
+            let pred = Predicate { name: p.name.clone(), lhs, op, rhs };
+            // the text is what `check` and `stats` show and re-read; the expression is what the
+            // runtime evaluates: they must agree, or the file was edited by hand
+            let derived = pred.text(&|v| json.vars[v.index()].clone());
+            if derived != p.text {
+                return Err(bad(
+                    &format!("{path}.text"),
+                    format!(
+                        "`{}` does not match the predicate's expression (lhs, op, rhs), which reads `{derived}`: the file was edited after tlc wrote it",
+                        p.text
+                    ),
+                )
+                .with_help("compile the spec again (`tlc compile SPEC.tl -o ...`), or edit the text and the expression alike"));
+            }
+            preds.push(pred);
             pred_texts.push(p.text.clone());
         }
         let n_tasks = json.tasks.len();

@@ -20,8 +20,40 @@
 //!   state for another non-trap state] + γ·Φ(s̃') − Φ(s̃), with Φ(s̃) = w·ρ(s, D) computed from
 //!   s̃'s own automaton states (D^q flat, D^{q_C} hierarchical), and Φ = 0 once the root accepts.
 //!
-//! An episode ends when the root accepts (success), when the root enters its trap (failure;
+//! An episode ends when the root accepts (success), when the root fails (its trap, or see below;
 //! switchable), or at the horizon (truncated).
+//!
+//! **Failing never pays (a deliberate departure; the paper is silent).** Equations 7 and 11
+//! are mostly negative far from a region, so an episode that ends in the trap at once would be
+//! worth more than one that tries, and a learner walks into the avoid region (issue 14). So
+//! the trap is made the worst outcome under every reward; see [`Mdp::trap_reward`] and
+//! [`Mdp::trap_potential`] for the bounds:
+//!
+//! - paper: the step that enters the root's trap, when `end_on_trap`, pays
+//!   −(R·horizon + 1) instead of equation 7 or 11, where −R bounds every other step's reward
+//!   from below (R = ρ_max flat, w·ρ_max hierarchical). Any other action's return over the
+//!   rest of an episode of at most `horizon` steps is at least −R·horizon, so entering the
+//!   trap is worse, for any discount (and for a learner that bootstraps at truncation, as
+//!   long as 1/(1 − γ) ≤ horizon: γ 0.99 and horizon 100 are exactly that). Without
+//!   `end_on_trap` every step in the trap already pays the least reward, −R;
+//! - shaped rewards (potential, acceptance, progress): the trap's potential is
+//!   Φ_trap = −(Φ_bound + 1), where −Φ_bound bounds Φ over the other states from below
+//!   (w·ρ_max, plus the sum of each automaton's largest distance to acceptance for
+//!   progress). A return from s̃ is the sparse rewards plus γⁿΦ(s̃ₙ) − Φ(s̃) ≥ −γⁿΦ_bound −
+//!   Φ(s̃), and entering the trap returns γΦ_trap − Φ(s̃), which is less. When the trap ends
+//!   the episode, this is a terminal penalty beyond Ng et al.'s shaping (which would have
+//!   Φ = 0 there); it changes no optimal policy except to make the trap strictly worse than
+//!   giving up elsewhere.
+//!
+//! The hovering problem of the paper's reward remains (its dense term can make staying near a
+//! region worth more than finishing; `configs/grid-shortest.toml` uses `acceptance` with w =
+//! 0 and optimistic Q-values, which also finds its way round a region to avoid).
+//!
+//! "The trap" here is failure: the root in its trap, or in a state from which it can no longer
+//! accept because a sub-task it needs can no longer accept (`main = F safe & F b` with `safe`
+//! in its trap; [`Mdp::root_failed`]). Failure ends the episode when `end_on_trap` (SPEC 7:
+//! "an automaton enters its trap"; a sub-task in its trap that the root does not need, as in
+//! `F a | F b`, does not end it).
 
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
@@ -155,6 +187,17 @@ pub struct Mdp<E: Env> {
     /// states that cannot accept count 0, they end the episode or never progress).
     distance: Vec<Vec<u32>>,
     settings: Settings,
+    /// By position in `order`, whether that automaton can no longer accept.
+    failed: Vec<bool>,
+    /// Whether an automaton (by position) in a state, with the children whose flags are known
+    /// (bits) and their values, can no longer accept.
+    failed_cache: FxHashMap<(u32, u32, u64, u64), bool>,
+    /// −R, the least reward of any step of the paper's reward.
+    lowest_reward: f64,
+    /// The reward of the step entering the root's trap when that ends the episode (paper).
+    trap_reward: f64,
+    /// Φ of a state whose root is in its trap (shaped rewards).
+    trap_potential: f64,
     steps: usize,
 }
 
@@ -203,7 +246,17 @@ impl<E: Env> Mdp<E> {
             }
             _ => Vec::new(),
         };
-        let distance = order.iter().map(|&t| distances(&tasks[t])).collect();
+        let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
+        let lowest_reward = if hierarchical { settings.w } else { 1.0 } * settings.rho_max;
+        let trap_reward = -(lowest_reward * settings.horizon as f64 + 1.0);
+        let mut phi_bound = settings.w * settings.rho_max;
+        if let Reward::Progress { .. } = settings.reward {
+            phi_bound += distance
+                .iter()
+                .map(|d| f64::from(d.iter().copied().max().unwrap_or(0)))
+                .sum::<f64>();
+        }
+        let trap_potential = -(phi_bound + 1.0);
         let progress = (0..tasks[root].automaton.len() as u32)
             .map(|q| tasks[root].automaton.progress_guard(q))
             .collect();
@@ -231,8 +284,26 @@ impl<E: Env> Mdp<E> {
             potential: 0.0,
             distance,
             settings,
+            failed: vec![false; n],
+            failed_cache: FxHashMap::default(),
+            lowest_reward: -lowest_reward,
+            trap_reward,
+            trap_potential,
             steps: 0,
         })
+    }
+
+    /// The paper reward's pay for the step that enters the root's trap when that ends the
+    /// episode: −(R·horizon + 1), R = ρ_max (flat) or w·ρ_max (hierarchical), less than the
+    /// return of any other way to spend the rest of the episode (see the module doc).
+    pub fn trap_reward(&self) -> f64 {
+        self.trap_reward
+    }
+
+    /// The shaped rewards' Φ in a state whose root is in its trap: −(Φ_bound + 1), below Φ of
+    /// every other state (see the module doc).
+    pub fn trap_potential(&self) -> f64 {
+        self.trap_potential
     }
 
     /// The environment.
@@ -243,6 +314,11 @@ impl<E: Env> Mdp<E> {
     /// The environment, to change.
     pub fn env_mut(&mut self) -> &mut E {
         &mut self.env
+    }
+
+    /// The episode length at which an episode is truncated.
+    pub fn horizon(&self) -> usize {
+        self.settings.horizon
     }
 
     /// Whether the root task is over tasks.
@@ -275,6 +351,7 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
+        self.update_failed();
         self.potential = self.phi().0;
     }
 
@@ -289,9 +366,48 @@ impl<E: Env> Mdp<E> {
         self.tasks[self.order[last]].automaton.is_accepting(states[last])
     }
 
-    fn root_in_trap(&self) -> bool {
-        let last = self.order.len() - 1;
-        self.tasks[self.order[last]].automaton.trap() == Some(self.states[last])
+    /// Whether the root can no longer accept (its trap, or a state from which acceptance
+    /// needs a sub-task that can no longer accept): the episode has failed.
+    pub fn root_failed(&self) -> bool {
+        self.failed[self.order.len() - 1]
+    }
+
+    /// Which automata can no longer accept, bottom-up: a task over predicates when it is in
+    /// its trap (in a minimal automaton every other state can still accept); a task over
+    /// tasks when no accepting state is reachable on letters that keep each child that can no
+    /// longer accept false and each child that accepts true (co-safe tasks accept for good).
+    fn update_failed(&mut self) {
+        for i in 0..self.order.len() {
+            let task = &self.tasks[self.order[i]];
+            let q = self.states[i];
+            if task.automaton.trap() == Some(q) {
+                self.failed[i] = true;
+                continue;
+            }
+            let (mut known, mut value) = (0u64, 0u64);
+            for (bit, atom) in task.atoms.iter().enumerate() {
+                if let Atom::Task(c) = atom {
+                    let j = self.position[c.index()];
+                    if self.failed[j] {
+                        known |= 1 << bit;
+                    } else if self.tasks[c.index()].automaton.is_accepting(self.states[j]) {
+                        known |= 1 << bit;
+                        value |= 1 << bit;
+                    }
+                }
+            }
+            self.failed[i] = known != 0 && {
+                let key = (i as u32, q, known, value);
+                match self.failed_cache.get(&key) {
+                    Some(&f) => f,
+                    None => {
+                        let f = !can_accept(task, q, known, value);
+                        self.failed_cache.insert(key, f);
+                        f
+                    }
+                }
+            };
+        }
     }
 
     /// The observation handed to a learner: the environment's, then the automaton states as
@@ -403,9 +519,10 @@ impl<E: Env> Mdp<E> {
         self.states.iter_mut().for_each(|s| *s = 0);
         self.evaluate_predicates();
         self.move_automata();
+        self.update_failed();
         self.potential = self.phi().0;
         StepEnd {
-            terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_in_trap()),
+            terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_failed()),
             truncated: false,
         }
     }
@@ -417,10 +534,12 @@ impl<E: Env> Mdp<E> {
         self.steps += 1;
         self.evaluate_predicates();
         self.move_automata();
+        self.update_failed();
         let last = self.order.len() - 1;
         let root = &self.tasks[self.order[last]].automaton;
         let (q, q2) = (self.previous[last], self.states[last]);
-        let left = q2 != q && root.trap() != Some(q2);
+        // leaving for a state from which the root can no longer accept is no progress
+        let left = q2 != q && root.trap() != Some(q2) && !self.root_failed();
         let success = self.root_accepts();
         let sparse = match self.settings.reward {
             Reward::Paper if !self.hierarchical => false,
@@ -430,6 +549,11 @@ impl<E: Env> Mdp<E> {
         let sparse = f64::from(u8::from(sparse));
         let (dense, witness) = match self.settings.reward {
             // equation 7 is ρ itself; equation 11 weighs it by w
+            Reward::Paper if self.root_failed() => {
+                let r =
+                    if self.settings.end_on_trap { self.trap_reward } else { self.lowest_reward };
+                (r, None)
+            }
             Reward::Paper => {
                 let (rho, lit) = self.dense_term(true);
                 (if self.hierarchical { self.settings.w * rho } else { rho }, lit)
@@ -444,7 +568,7 @@ impl<E: Env> Mdp<E> {
             }
         };
         let reward = sparse + dense;
-        let terminated = success || (self.settings.end_on_trap && self.root_in_trap());
+        let terminated = success || (self.settings.end_on_trap && self.root_failed());
         let truncated = !terminated && self.steps >= self.settings.horizon;
         Transition {
             reward,
@@ -462,6 +586,9 @@ impl<E: Env> Mdp<E> {
     fn phi(&mut self) -> (f64, Option<Literal>) {
         if self.root_accepts() {
             return (0.0, None);
+        }
+        if self.root_failed() {
+            return (self.trap_potential, None);
         }
         let (rho, lit) = self.dense_term(false);
         let mut phi = self.settings.w * rho;
@@ -622,6 +749,28 @@ pub fn guard_rho(
         }
     }
     best.unwrap_or((-rho_max, None))
+}
+
+/// Whether `task` in state `q` can reach an accepting state on letters whose bits in `known`
+/// are `value` (breadth-first over its automaton's edges that hold such letters).
+fn can_accept(task: &TaskAutomaton, q: u32, known: u64, value: u64) -> bool {
+    let a = &task.automaton;
+    let allowed = Letters::cube(task.atoms.len(), known, value);
+    let mut seen = vec![false; a.len()];
+    let mut queue = std::collections::VecDeque::from([q]);
+    seen[q as usize] = true;
+    while let Some(p) = queue.pop_front() {
+        if a.is_accepting(p) {
+            return true;
+        }
+        for (to, letters) in a.dfa().edges(p) {
+            if !seen[*to as usize] && letters.intersects(&allowed) {
+                seen[*to as usize] = true;
+                queue.push_back(*to);
+            }
+        }
+    }
+    false
 }
 
 /// Each state's distance to acceptance: the fewest steps on which at most one atom holds

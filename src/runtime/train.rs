@@ -147,6 +147,10 @@ impl GridConfig {
         if self.mdp.horizon == 0 {
             return bad("mdp.horizon", "must be positive");
         }
+        if self.mdp.horizon > MAX_HORIZON {
+            let why = format!("must be at most {MAX_HORIZON}, the longest episode tlc runs");
+            return bad("mdp.horizon", &why);
+        }
         self.q.check()
     }
 
@@ -161,6 +165,9 @@ impl GridConfig {
         }
     }
 }
+
+/// The longest grid episode a config may ask for (`mdp.horizon`), as for PPO.
+pub const MAX_HORIZON: usize = 100_000;
 
 /// The evaluation of a trained policy.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -227,6 +234,7 @@ pub fn train_grid(
 ) -> Result<Summary> {
     config.check()?;
     let regions = grid_regions(artifact, config.size);
+    check_starts(&regions, config.size)?;
     let grid = Grid::new(config.size, |x, y| {
         let c = (y as i64 * config.size + x as i64) as usize;
         regions.iter().all(|r| !r.cells[c])
@@ -331,6 +339,30 @@ pub fn train_grid(
     Ok(summary)
 }
 
+/// Episodes start in a cell where no predicate holds (SPEC 8.1): an error naming the
+/// predicates when there is none.
+fn check_starts(regions: &[plot::Region], size: i64) -> Result<()> {
+    let cells = (size * size) as usize;
+    if (0..cells).any(|c| regions.iter().all(|r| !r.cells[c])) {
+        return Ok(());
+    }
+    let everywhere: Vec<String> = regions
+        .iter()
+        .filter(|r| r.cells.iter().all(|&c| c))
+        .map(|r| format!("`{}`", r.name))
+        .collect();
+    let why = if everywhere.is_empty() {
+        "the predicates together hold on every cell".to_string()
+    } else {
+        format!("{} holds on every cell", everywhere.join(", "))
+    };
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!("the {size}×{size} grid has no start cell: an episode starts in a cell where no predicate holds, and {why}"),
+    )
+    .with_help("give every predicate a region that leaves some cell free (a predicate true everywhere, like `x >= 0`, can be dropped: write `true` in the task instead)"))
+}
+
 /// The most arrow-map panels drawn when the config names none.
 const MAX_ARROW_PANELS: usize = 6;
 
@@ -346,23 +378,32 @@ pub fn curve(label: &str, rows: &[qlearn::MetricsRow]) -> plot::Curve {
 }
 
 /// Writes the reward trace (`--trace-rewards`): one JSON object a step, to a temporary file
-/// renamed into place when training ends.
+/// renamed into place when training ends (a link is followed; a device or FIFO is written
+/// directly; the temporary file is removed on any error).
 struct Tracer {
     path: std::path::PathBuf,
-    tmp: std::path::PathBuf,
+    /// The temporary file, `None` when writing straight into a special file.
+    tmp: Option<std::path::PathBuf>,
     out: std::io::BufWriter<std::fs::File>,
     error: Option<std::io::Error>,
 }
 
 impl Tracer {
     fn create(path: &Path) -> Result<Tracer> {
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("trace");
-        let tmp = path.with_file_name(format!(".{name}.tmp"));
-        let file = std::fs::File::create(&tmp).map_err(|e| {
+        let fail = |e: std::io::Error| {
             Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", path.display()))
-        })?;
+        };
+        let special = crate::output::is_special(path);
+        let target = if special { path.to_path_buf() } else { crate::output::resolve(path) };
+        let (file, tmp) = if special {
+            (std::fs::OpenOptions::new().write(true).open(&target).map_err(fail)?, None)
+        } else {
+            let name = target.file_name().and_then(|n| n.to_str()).unwrap_or("trace");
+            let tmp = target.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+            (std::fs::File::create(&tmp).map_err(fail)?, Some(tmp))
+        };
         let out = std::io::BufWriter::new(file);
-        Ok(Tracer { path: path.to_path_buf(), tmp, out, error: None })
+        Ok(Tracer { path: target, tmp, out, error: None })
     }
 
     fn record(&mut self, step: &qlearn::StepView, pred_names: &[String]) {
@@ -396,15 +437,33 @@ impl Tracer {
 
     fn finish(mut self) -> Result<()> {
         use std::io::Write;
+        let path = self.path.clone();
         let io = |e: std::io::Error| {
-            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", self.path.display()))
+            Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", path.display()))
         };
-        if let Some(e) = self.error.take() {
-            let _ = std::fs::remove_file(&self.tmp);
-            return Err(io(e));
+        let result = match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
         }
-        self.out.flush().map_err(io)?;
-        std::fs::rename(&self.tmp, &self.path).map_err(io)
+        .and_then(|()| match &self.tmp {
+            Some(tmp) => std::fs::rename(tmp, &self.path),
+            None => Ok(()),
+        });
+        if result.is_err() {
+            if let Some(tmp) = &self.tmp {
+                let _ = std::fs::remove_file(tmp);
+            }
+        }
+        result.map_err(io)
+    }
+}
+
+impl Drop for Tracer {
+    /// A run that fails before `finish` leaves no temporary file (after a rename there is none).
+    fn drop(&mut self) {
+        if let Some(tmp) = &self.tmp {
+            let _ = std::fs::remove_file(tmp);
+        }
     }
 }
 
@@ -450,8 +509,9 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
         Error::new(ErrorKind::Io, format!("cannot read `{}`: {e}", path.display()))
             .with_help("a run directory holds the metrics.csv that `tlc train` wrote")
     })?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let mut lines = text.trim_start_matches('\u{feff}').lines();
+    let header: Vec<&str> =
+        lines.next().unwrap_or("").split(',').map(|h| h.trim().trim_matches('"')).collect();
     let column = |name: &str| {
         header.iter().position(|h| *h == name).ok_or_else(|| bad(1, format!("no column `{name}`")))
     };
@@ -473,6 +533,38 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
         None => name,
     };
     Ok(plot::Curve { label, points })
+}
+
+/// Which learner wrote a run directory: its metrics' `updates` count Q-learning updates or
+/// PPO iterations, which do not share an axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunKind {
+    /// A grid run (Q-learning): `updates` are Q-learning updates.
+    Grid,
+    /// A particle run (PPO): `updates` are iterations.
+    Ppo,
+}
+
+impl RunKind {
+    /// The learner of the run in `dir`: PPO runs hold `checkpoint.json`, grid runs
+    /// `qtable.json`; `None` for neither.
+    pub fn of(dir: &Path) -> Option<RunKind> {
+        if dir.join("checkpoint.json").exists() {
+            Some(RunKind::Ppo)
+        } else if dir.join("qtable.json").exists() {
+            Some(RunKind::Grid)
+        } else {
+            None
+        }
+    }
+
+    /// The name of the learning curve's x axis.
+    pub fn x_axis(self) -> &'static str {
+        match self {
+            RunKind::Grid => "policy updates (Q-learning)",
+            RunKind::Ppo => "PPO iterations",
+        }
+    }
 }
 
 /// What a run directory's `summary.json` says was trained: `main (hierarchical)`.

@@ -30,6 +30,7 @@ fn grid(args: &TrainArgs) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "--resume applies to PPO runs")
             .with_help("a grid run takes a fraction of a second: run it again"));
     }
+    refuse_existing_run(Path::new(&args.out), args.force, "")?;
     let mut config = match &args.config {
         Some(path) => {
             let source = read_source(path)?;
@@ -56,17 +57,27 @@ fn grid(args: &TrainArgs) -> Result<Outcome> {
     print_line(
         &mut std::io::stdout().lock(),
         &format!(
-            "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, optimality gap {:.2} (run in {})",
+            "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, optimality gap {} (run in {})",
             summary.task,
             summary.success_rate,
             summary.episodes,
             summary.episode_length_mean,
             summary.episode_length_std,
-            summary.optimality_gap_mean,
+            gap(summary.optimality_gap_mean),
             args.out
         ),
     )?;
     Ok(Outcome::Yes)
+}
+
+/// The optimality gap as the console shows it: `–` when no episode succeeded (JSON has
+/// `null`), never `NaN`.
+fn gap(g: f64) -> String {
+    if g.is_finite() {
+        format!("{g:.2}")
+    } else {
+        "– (no successful episode)".to_string()
+    }
 }
 
 fn particle(args: &TrainArgs) -> Result<Outcome> {
@@ -74,6 +85,9 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to grid runs"));
     }
     let out = Path::new(&args.out);
+    if !args.resume {
+        refuse_existing_run(out, args.force, ", --resume to continue it,")?;
+    }
     // --resume without --config continues with the run's own config and artifact
     let from_checkpoint =
         args.resume && args.config.is_none() && out.join("checkpoint.json").exists();
@@ -129,6 +143,26 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
     Ok(Outcome::Yes)
 }
 
+/// The files that make a directory a run (grid or PPO).
+const RUN_FILES: [&str; 5] =
+    ["metrics.csv", "summary.json", "config.toml", "checkpoint.json", "qtable.json"];
+
+/// Training into a directory that already holds a run would replace it: refused unless
+/// `--force`.
+fn refuse_existing_run(out: &Path, force: bool, resume: &str) -> Result<()> {
+    let Some(found) = RUN_FILES.iter().find(|f| out.join(f).exists()) else {
+        return Ok(());
+    };
+    if force {
+        return Ok(());
+    }
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!("`{}` already holds a run ({found}): training would replace it", out.display()),
+    )
+    .with_help(format!("choose another --out{resume} or pass --force to replace it")))
+}
+
 fn describe(s: &PpoSummary, dir: &str) -> String {
     format!(
         "{}: success {:.2} over {} episodes, length {:.1} ± {:.1}, after {} iterations (run in {dir})",
@@ -137,6 +171,15 @@ fn describe(s: &PpoSummary, dir: &str) -> String {
 }
 
 pub fn eval(args: &EvalArgs, out: &mut impl Write) -> Result<Outcome> {
+    if tlc::runtime::train::RunKind::of(Path::new(&args.run))
+        == Some(tlc::runtime::train::RunKind::Grid)
+    {
+        return Err(Error::new(
+            ErrorKind::Usage,
+            format!("`{}` is a grid run: `tlc eval` evaluates PPO runs", args.run),
+        )
+        .with_help("a grid run's evaluation is its summary.json (greedy episodes from random starts, with their optimal lengths); train again with eval_episodes = N for more"));
+    }
     let summary = ppo_train::evaluate(Path::new(&args.run), args.episodes)?;
     let line = if args.json {
         serde_json::to_string(&summary).expect("summaries serialize")
