@@ -3,6 +3,7 @@
 pub mod env;
 pub mod grid;
 pub mod mdp;
+pub mod observed;
 pub mod particle;
 pub mod particle_plots;
 pub mod ppo;
