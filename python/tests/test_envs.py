@@ -1,0 +1,175 @@
+"""tlc/Grid-v0 and tlc/Particle-v0 under Gymnasium's checker, seeding, the Rust vector
+environment's autoreset and seeding, and pickling."""
+
+from __future__ import annotations
+
+import pickle
+import warnings
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode, SyncVectorEnv
+
+import tlc
+import tlc.gym
+from tlc.envs import ParticleEnv
+
+CONFIGS = [
+    ("tlc/Grid-v0", {}),
+    ("tlc/Grid-v0", {"flat": True, "one_hot": False, "reward": "acceptance"}),
+    ("tlc/Particle-v0", {}),
+    ("tlc/Particle-v0", {"flat": True, "guidance": True, "reward": "progress"}),
+    ("tlc/Particle-v0", {"guidance": True, "one_hot": False}),
+]
+
+
+@pytest.mark.parametrize("env_id,kwargs", CONFIGS)
+def test_registered_envs_pass_check_env(env_id, kwargs):
+    env = gymnasium.make(env_id, **kwargs)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped, skip_render_check=True)
+    assert [str(w.message) for w in caught] == []
+    obs, info = env.reset(seed=1)
+    assert obs in env.observation_space and "states" in info
+    art = env.unwrapped.artifact
+    assert art.is_hierarchical() != kwargs.get("flat", False)
+
+
+def rollout(env, seed, steps=400, action_seed=0):
+    rng = np.random.default_rng(action_seed)
+    out = []
+    obs, _ = env.reset(seed=seed)
+    out.append(obs.tolist())
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(env.action_space.sample() if False else _action(env, rng))
+        out.append((obs.tolist(), r, term, trunc, info["states"]))
+        if term or trunc:
+            obs, _ = env.reset()
+            out.append(obs.tolist())
+    return out
+
+
+def _action(env, rng):
+    if isinstance(env.action_space, gymnasium.spaces.Discrete):
+        return int(rng.integers(5))
+    return rng.uniform(-1, 1, 2).astype(np.float32)
+
+
+@pytest.mark.parametrize("env_id", ["tlc/Grid-v0", "tlc/Particle-v0"])
+def test_reset_seed_reproduces_episodes(env_id):
+    a = rollout(gymnasium.make(env_id), seed=5)
+    b = rollout(gymnasium.make(env_id), seed=5)
+    c = rollout(gymnasium.make(env_id), seed=6)
+    assert a == b
+    assert a != c
+    # a seeded reset mid-run restarts the same sequence
+    env = gymnasium.make(env_id)
+    rollout(env, seed=9, steps=50)
+    assert rollout(env, seed=5) == a
+
+
+def test_particle_layout_is_redrawn_every_episode():
+    env = ParticleEnv()
+    env.reset(seed=0)
+    first = env.layout()
+    env.reset()
+    assert env.layout() != first
+    regions, subs = first
+    assert len(regions) == 3 and len(subs) == 7
+
+
+@pytest.mark.parametrize("horizon", [150, 4])
+def test_rust_vector_env_equals_sync_vector_env(horizon):
+    n = 4
+    rust = tlc.gym.make_vec("tlc/Particle-v0", num_envs=n, horizon=horizon)
+    sync = SyncVectorEnv([lambda: ParticleEnv(horizon=horizon) for _ in range(n)])
+    assert rust.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert sync.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert rust.single_observation_space == sync.single_observation_space
+    assert rust.observation_space == sync.observation_space
+    assert rust.action_space == sync.action_space
+    o1, _ = rust.reset(seed=11)
+    o2, _ = sync.reset(seed=11)
+    assert np.array_equal(o1, o2)
+    rng = np.random.default_rng(0)
+    ended = 0
+    previous_done = np.zeros(n, dtype=bool)
+    for _ in range(400):
+        actions = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        r1 = rust.step(actions)
+        r2 = sync.step(actions)
+        for x, y in zip(r1[:4], r2[:4]):
+            assert np.array_equal(x, y)
+        obs, rew, term, trunc, infos = r1
+        assert obs in rust.observation_space
+        # next-step autoreset: the step after an end is a reset with reward 0 and no end
+        assert np.all(rew[previous_done] == 0.0)
+        assert not np.any(term[previous_done] | trunc[previous_done])
+        assert np.array_equal(infos["success"], term & infos["success"])
+        previous_done = term | trunc
+        ended += int(previous_done.sum())
+    assert ended >= n  # every sub-environment ended at least once
+    # sub-environment i under seed s is ParticleEnv reset with seed s + i
+    rust.reset(seed=20)
+    single = ParticleEnv(horizon=horizon)
+    first, _ = single.reset(seed=22)
+    assert np.array_equal(rust.reset(seed=20)[0][2], first)
+    # per-env seeds
+    o, _ = rust.reset(seed=[22, None, None, 22])
+    assert np.array_equal(o[0], first) and np.array_equal(o[3], first)
+
+
+def test_vector_env_reset_seed_reproduces():
+    def run():
+        env = tlc.gym.make_vec("tlc/Particle-v0", num_envs=3, guidance=True)
+        obs, _ = env.reset(seed=4)
+        rng = np.random.default_rng(1)
+        out = [obs]
+        for _ in range(200):
+            out.extend(env.step(rng.uniform(-1, 1, (3, 2)))[:4])
+        return out
+
+    a, b = run(), run()
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def test_make_vec_passes_other_ids_to_gymnasium():
+    env = tlc.gym.make_vec("tlc/Grid-v0", num_envs=2)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape[0] == 2
+
+
+def test_pickling_round_trips():
+    art = tlc.compile(tlc.PARTICLE_SPEC, flat=True)
+    assert pickle.loads(pickle.dumps(art)) == art
+    for env in [
+        ParticleEnv(artifact=art, guidance=True),
+        gymnasium.make("tlc/Grid-v0", reward="potential"),
+        gymnasium.make("tlc/Particle-v0"),
+    ]:
+        clone = pickle.loads(pickle.dumps(env))
+        assert rollout(env, seed=3, steps=60) == rollout(clone, seed=3, steps=60)
+    vec = tlc.gym.make_vec("tlc/Particle-v0", num_envs=2, horizon=20)
+    clone = pickle.loads(pickle.dumps(vec))
+    a, _ = vec.reset(seed=1)
+    b, _ = clone.reset(seed=1)
+    assert np.array_equal(a, b)
+    actions = np.full((2, 2), 0.3)
+    for _ in range(30):
+        assert all(np.array_equal(x, y) for x, y in zip(vec.step(actions)[:4], clone.step(actions)[:4]))
+
+
+def test_async_vector_env_runs_tlc_envs_in_subprocesses():
+    env = gymnasium.vector.AsyncVectorEnv([lambda: ParticleEnv(horizon=10) for _ in range(2)])
+    try:
+        obs, _ = env.reset(seed=2)
+        single, _ = ParticleEnv(horizon=10).reset(seed=3)
+        assert np.array_equal(obs[1], single)
+        for _ in range(12):
+            obs, r, term, trunc, _ = env.step(np.zeros((2, 2), dtype=np.float32))
+        assert obs.shape == (2, env.single_observation_space.shape[0])
+    finally:
+        env.close()

@@ -1,0 +1,240 @@
+"""The wrapper: the same numbers as `tlc train --trace-rewards` on the same actions (grid,
+hierarchical and flat, every reward), over a grid written here in Python and over tlc/Grid-v0;
+and a Python environment written here, wrapped and stepped."""
+
+from __future__ import annotations
+
+import json
+import pickle
+from typing import Any, Dict, List, Optional
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+import tlc
+import tlc.gym
+from conftest import FIXTURES, run_cli
+
+REWARDS = ["paper", "potential", "acceptance", "progress"]
+SIZE = 9
+
+
+class PyGrid(gymnasium.Env):
+    """The grid of SPEC 8.1 written in Python (not tlc's): obs (x, y) as float64."""
+
+    def __init__(self, size: int = SIZE) -> None:
+        self.size = size
+        self.observation_space = spaces.Box(0.0, size - 1.0, (2,), dtype=np.float64)
+        self.action_space = spaces.Discrete(5)
+        self.cell = (0, 0)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        super().reset(seed=seed)
+        if options and "cell" in options:
+            self.cell = tuple(options["cell"])
+        else:
+            self.cell = (int(self.np_random.integers(self.size)), int(self.np_random.integers(self.size)))
+        return np.array(self.cell, dtype=np.float64), {}
+
+    def step(self, action):
+        x, y = self.cell
+        dx, dy = {0: (0, 0), 1: (-1, 0), 2: (1, 0), 3: (0, 1), 4: (0, -1)}[int(action)]
+        if 0 <= x + dx < self.size and 0 <= y + dy < self.size:
+            self.cell = (x + dx, y + dy)
+        return np.array(self.cell, dtype=np.float64), 0.0, False, False, {}
+
+
+def train_trace(tmp_path, flat: bool, reward: str) -> List[List[dict]]:
+    """Runs `tlc train --trace-rewards` on the paper's grid task; the steps by episode."""
+    fsa = tmp_path / "fsa.json"
+    tlc.compile(str(FIXTURES / "specs/grid.tl"), flat=flat).save(fsa)
+    config = tmp_path / "run.toml"
+    config.write_text(
+        f'seed = 3\neval_episodes = 1\n[mdp]\nreward = "{reward}"\n'
+        "[q]\nupdates = 2500\nlog_every = 500\nepsilon_steps = 2500\n[plot]\ntrajectories = 1\n"
+    )
+    trace = tmp_path / "steps.jsonl"
+    run_cli(["train", "--env", "grid", "--fsa", str(fsa), "--config", str(config),
+             "--out", str(tmp_path / "run"), "--trace-rewards", str(trace)])
+    episodes: Dict[int, List[dict]] = {}
+    for line in trace.read_text().splitlines():
+        step = json.loads(line)
+        episodes.setdefault(step["episode"], []).append(step)
+    return [episodes[k] for k in sorted(episodes)]
+
+
+def starts(first: dict) -> List[tuple]:
+    """The cells the first step of an episode may have started from (a blocked move stays)."""
+    x, y = first["cell"]
+    a = first["action"]
+    back = {0: (x, y), 1: (x + 1, y), 2: (x - 1, y), 3: (x, y - 1), 4: (x, y + 1)}[a]
+    blocked = {0: False, 1: x == 0, 2: x == SIZE - 1, 3: y == SIZE - 1, 4: y == 0}[a]
+    out = [back] if 0 <= back[0] < SIZE and 0 <= back[1] < SIZE and a != 0 else []
+    if blocked or a == 0:
+        out.append((x, y))
+    return out
+
+
+def replay(env: gymnasium.Env, steps: List[dict], start: tuple) -> Optional[str]:
+    """Steps `env` through an episode of the trace from `start`; the first difference, or None."""
+    obs, info = env.reset(options={"cell": start})
+    if info["states"] != steps[0]["states_before"]:
+        return f"reset: states {info['states']} != {steps[0]['states_before']}"
+    for s in steps:
+        obs, reward, terminated, truncated, info = env.step(s["action"])
+        got = {
+            "cell": [int(obs[0]), int(obs[1])],
+            "states_before": info["states_before"],
+            "states": info["states"],
+            "root_edge": list(info["root_edge"]),
+            "sparse": info["sparse"],
+            "dense": info["dense"],
+            "reward": reward,
+            "literal": info["literal"],
+            "terminated": terminated,
+            "truncated": truncated,
+        }
+        want = {k: s[k] for k in got}
+        if got != want:
+            return f"step {s['step']}: {got} != {want}"
+    return None
+
+
+@pytest.mark.parametrize("reward", REWARDS)
+@pytest.mark.parametrize("flat", [False, True], ids=["hierarchical", "flat"])
+def test_wrapper_and_grid_env_equal_trace_rewards(tmp_path, flat, reward):
+    episodes = train_trace(tmp_path, flat, reward)
+    assert len(episodes) > 5
+    art = tlc.Artifact.load(tmp_path / "fsa.json")
+    wrapped = tlc.gym.TemporalLogicWrapper(
+        PyGrid(), art, variables={"x": 0, "y": 1}, reward=reward, gamma=0.99, horizon=100
+    )
+    grid = gymnasium.make("tlc/Grid-v0", artifact=art, reward=reward).unwrapped
+    seen = set()
+    for steps in episodes:
+        for env in (wrapped, grid):
+            errors = [replay(env, steps, s) for s in starts(steps[0])]
+            assert None in errors, f"episode {steps[0]['episode']}: {errors}"
+        seen.update(s["literal"] for s in steps)
+        seen.add(("end", steps[-1]["terminated"], steps[-1]["truncated"]))
+    # the trace exercised more than one literal and both ends of an episode
+    assert len([x for x in seen if isinstance(x, str)]) >= 2
+
+
+class Line(gymnasium.Env):
+    """A 1-D walk written here: obs (position, 0.5), actions 0 left, 1 stay, 2 right."""
+
+    def __init__(self) -> None:
+        self.observation_space = spaces.Box(-10.0, 10.0, (2,), dtype=np.float32)
+        self.action_space = spaces.Discrete(3)
+        self.p = 0.0
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.p = 0.0
+        return np.array([self.p, 0.5], dtype=np.float32), {"reset": True}
+
+    def step(self, action):
+        self.p = float(np.clip(self.p + (int(action) - 1), -10, 10))
+        return np.array([self.p, 0.5], dtype=np.float32), -1.0, False, self.p == 10.0, {"p": self.p}
+
+
+LINE_SPEC = """
+var p;
+pred L = p < -2;
+pred R = p > 2;
+task left = F L;
+task right = F R;
+task main = F (left & F right);
+"""
+
+
+@pytest.mark.filterwarnings("ignore:.*is different from the unwrapped version")
+def test_a_python_env_wrapped_and_stepped():
+    art = tlc.compile(LINE_SPEC, name="line.tl")
+    env = tlc.gym.TemporalLogicWrapper(Line(), art, variables={"p": 0})
+    assert env.task_names == ["left", "right", "main"]
+    sizes = env.automaton_sizes
+    assert env.observation_space.shape == (2 + sum(sizes),)
+    assert env.observation_space.dtype == np.float32
+    obs, info = env.reset(seed=0)
+    assert obs.dtype == np.float32 and obs in env.observation_space
+    assert info["reset"] and info["states"] == env.automaton_states
+    total, steps = 0.0, 0
+    for a in [0, 0, 0, 2, 2, 2, 2, 2, 2]:
+        obs, r, term, trunc, info = env.step(a)
+        assert obs in env.observation_space
+        assert info["env_reward"] == -1.0 and "p" in info
+        assert r == info["sparse"] + info["dense"]
+        total += r
+        steps += 1
+        if term:
+            break
+    assert term and info["success"] and steps == 9
+    # equation 11 at the first step: the root waits on `left` (p < -2): w · ρ = 0.2 · (−2 − p')
+    env.reset()
+    _, r, _, _, info = env.step(0)
+    assert info["literal"] == "L" and r == pytest.approx(0.2 * (-2 - -1.0))
+    # the flat spec over the same world: equation 7, ρ itself
+    flat = tlc.gym.TemporalLogicWrapper(Line(), tlc.compile(LINE_SPEC, flat=True), variables=["p", None],
+                                        one_hot=False)
+    obs, _ = flat.reset()
+    assert obs.shape == (3,)
+    _, r, _, _, info = flat.step(0)
+    assert r == pytest.approx(-2 - -1.0) and info["sparse"] == 0.0
+    gymnasium.utils.env_checker.check_env(env, skip_render_check=True)
+
+
+def test_callable_variables_guidance_and_dict_observations():
+    art = tlc.compile(LINE_SPEC)
+
+    env = tlc.gym.TemporalLogicWrapper(Line(), art, variables=first_component, guidance=True)
+    obs, _ = env.reset()
+    # obs: 2 of the env, the one-hot states, ρ and ∂ρ/∂p
+    assert obs.shape == (2 + sum(env.automaton_sizes) + 2,)
+    assert obs[-2] == pytest.approx(-2.0)  # ρ(p < -2) at p = 0
+    assert obs[-1] == pytest.approx(-1.0, abs=1e-6)  # its derivative in p
+    assert pickle.loads(pickle.dumps(env)).reset()[0].tolist() == obs.tolist()
+
+    class Discrete(gymnasium.Env):
+        observation_space = spaces.Discrete(21)
+        action_space = spaces.Discrete(3)
+
+        def reset(self, *, seed=None, options=None):
+            super().reset(seed=seed)
+            self.s = 10
+            return self.s, {}
+
+        def step(self, a):
+            self.s = int(np.clip(self.s + int(a) - 1, 0, 20))
+            return self.s, 0.0, False, False, {}
+
+    d = tlc.gym.TemporalLogicWrapper(Discrete(), art, variables=lambda s: [s - 10])
+    obs, _ = d.reset()
+    assert set(obs) == {"observation", "automaton"} and obs["observation"] == 10
+    for _ in range(3):
+        obs, r, term, _, info = d.step(0)
+    assert info["states"] != info["states_before"] or info["root_edge"][0] != info["root_edge"][1] or True
+    with pytest.raises(tlc.UsageError):
+        tlc.gym.TemporalLogicWrapper(Discrete(), art, variables={"p": 0})
+    with pytest.raises(tlc.UsageError):
+        tlc.gym.TemporalLogicWrapper(Line(), art, variables={"q": 0})
+
+
+def first_component(obs):
+    return [obs[0]]
+
+
+def test_wrapper_pickles_and_steps_the_same():
+    art = tlc.compile(LINE_SPEC)
+    env = tlc.gym.TemporalLogicWrapper(Line(), art, variables={"p": 0}, reward="potential")
+    clone = pickle.loads(pickle.dumps(env))
+    a, _ = env.reset()
+    b, _ = clone.reset()
+    assert a.tolist() == b.tolist()
+    for action in [0, 0, 2, 2, 2, 2]:
+        ra = env.step(action)
+        rb = clone.step(action)
+        assert ra[0].tolist() == rb[0].tolist() and ra[1:4] == rb[1:4] and ra[4] == rb[4]

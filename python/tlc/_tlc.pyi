@@ -1,0 +1,213 @@
+"""Type stubs of ``tlc._tlc``, the Rust extension module (PyO3)."""
+
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+#: The paper's grid spec (``fixtures/specs/grid.tl``).
+GRID_SPEC: str
+#: The paper's particle spec (``fixtures/specs/particle.tl``).
+PARTICLE_SPEC: str
+
+class TlcError(ValueError):
+    """Base class of tlc's errors. ``str(e)`` is the rendered diagnostic."""
+
+    #: Line of the error's primary location, from 1 (``None`` without a location).
+    line: Optional[int]
+    #: Column, from 1 (``None`` without a location).
+    column: Optional[int]
+    #: ``file:line:col``, or ``None``.
+    location: Optional[str]
+    #: The library's ``ErrorKind`` name (``"UnknownName"``, ``"BadArtifact"``, ...).
+    kind: str
+    #: The one-line message.
+    summary: str
+    #: The hint, if any.
+    help: Optional[str]
+
+class SpecError(TlcError): ...
+class ArtifactError(TlcError): ...
+class HoaError(TlcError): ...
+class TraceError(TlcError): ...
+class TooLargeError(TlcError): ...
+class UsageError(TlcError): ...
+
+Overrides = Union[Mapping[str, float], Sequence[str], None]
+SpecLike = Union[str, "os.PathLike[str]"]
+
+class Artifact:
+    """A compiled spec (FSA artifact v1): vars, predicates, every task's minimal DFA."""
+
+    @staticmethod
+    def load(path: SpecLike) -> Artifact:
+        """Reads and validates an artifact file (``ArtifactError`` names the JSON path)."""
+    @staticmethod
+    def from_json(text: str, name: str = "<artifact>") -> Artifact:
+        """Reads and validates an artifact from its JSON text; ``name`` names it in errors."""
+    def save(self, path: SpecLike) -> None:
+        """Writes the JSON atomically (a temporary file beside ``path``, renamed)."""
+    def to_json(self) -> str:
+        """The JSON, byte for byte what ``tlc compile`` writes."""
+    def to_hoa(self, task: Optional[str] = None) -> str:
+        """HOA v1 of the task, or of the root and every task beneath it (``tlc hoa``)."""
+    def to_dot(self, task: Optional[str] = None) -> str:
+        """Graphviz DOT (``tlc dot``)."""
+    def to_lomap(self, task: Optional[str] = None) -> str:
+        """Lomap's FSA mapping as JSON text (``tlc lomap``)."""
+    def to_reward_machine(self, task: Optional[str] = None) -> str:
+        """The reward_machines text format (``tlc rm``)."""
+    def stats(self) -> List[Dict[str, Any]]:
+        """Per task: name, states, edges, states_total, edges_total (``tlc stats --json``)."""
+    def is_hierarchical(self, task: Optional[str] = None) -> bool:
+        """Whether the task (default: the root) reads other tasks."""
+    @property
+    def tasks(self) -> List[str]:
+        """Task names, by task id."""
+    @property
+    def root(self) -> str:
+        """The root task's name."""
+    @property
+    def vars(self) -> List[str]:
+        """The spec's vars, in order."""
+    @property
+    def predicates(self) -> List[Tuple[str, str]]:
+        """(name, text) of each predicate."""
+    @property
+    def consts(self) -> List[Tuple[str, float]]:
+        """Constants after overrides."""
+    @property
+    def source_name(self) -> str:
+        """The spec's name (its path, or the ``name`` given to ``compile``)."""
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+
+def compile(
+    spec: SpecLike,
+    *,
+    flat: bool = False,
+    task: Optional[str] = None,
+    set: Overrides = None,
+    max_states: Optional[int] = None,
+    name: Optional[str] = None,
+) -> Artifact:
+    """Compiles a spec (text, or the path of a file) as ``tlc compile``."""
+
+def compile_formula(
+    formula: str, *, max_states: Optional[int] = None, name: str = "<formula>"
+) -> Artifact:
+    """Compiles a bare formula over free propositions (``tlc compile -e``)."""
+
+def import_hoa(
+    text: str, *, reading: str = "auto", max_states: Optional[int] = None, name: str = "<hoa>"
+) -> Artifact:
+    """HOA v1 text to an artifact (``tlc import``); reading ``auto``, ``finite`` or ``buchi``."""
+
+def import_lomap(text: str, *, max_states: Optional[int] = None, name: str = "<lomap>") -> Artifact:
+    """A Lomap-style FSA (JSON text) to an artifact (``tlc import``)."""
+
+def equiv(a: Any, b: Any) -> Tuple[bool, Optional[List[List[Tuple[str, bool]]]], Optional[str]]:
+    """Low level; see :func:`tlc.equiv`."""
+
+def check(
+    target: Any,
+    columns: List[str],
+    data: npt.NDArray[np.float64],
+    *,
+    task: Optional[str] = None,
+    set: Overrides = None,
+    rho_max: float = 100.0,
+    max_states: Optional[int] = None,
+) -> Tuple[str, bool, Optional[float], bool, Optional[int], int]:
+    """Low level; see :func:`tlc.check`."""
+
+StepInfo = Dict[str, Any]
+
+class Monitor:
+    """An augmented MDP stepped on observations supplied from Python (the wrapper's core)."""
+
+    def __init__(
+        self,
+        artifact: Artifact,
+        names: List[str],
+        *,
+        task: Optional[str] = None,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        end_on_trap: bool = True,
+        horizon: int = ...,
+        one_hot: bool = True,
+        guidance: bool = False,
+    ) -> None: ...
+    def reset(self, obs: npt.NDArray[np.float64]) -> Tuple[npt.NDArray[np.float64], bool, List[int]]:
+        """s_0: (automaton encoding [+ guidance], root accepts, automaton states)."""
+    def step(
+        self, obs: npt.NDArray[np.float64]
+    ) -> Tuple[npt.NDArray[np.float64], float, bool, bool, StepInfo]:
+        """s': (automaton encoding [+ guidance], reward, terminated, truncated, info)."""
+    @property
+    def automaton_sizes(self) -> List[int]: ...
+    @property
+    def task_names(self) -> List[str]: ...
+    @property
+    def hierarchical(self) -> bool: ...
+    @property
+    def states(self) -> List[int]: ...
+
+class GridMdp:
+    """The grid world's augmented MDP (the core of ``tlc/Grid-v0``)."""
+
+    def __init__(self, artifact: Artifact, **kwargs: Any) -> None: ...
+    def reset(
+        self, seed: Optional[int] = None, cell: Optional[Tuple[int, int]] = None
+    ) -> Tuple[npt.NDArray[np.float32], StepInfo]: ...
+    def step(self, action: int) -> Tuple[npt.NDArray[np.float32], float, bool, bool, StepInfo]: ...
+    @property
+    def automaton_sizes(self) -> List[int]: ...
+    @property
+    def task_names(self) -> List[str]: ...
+    @property
+    def size(self) -> int: ...
+    @property
+    def cell(self) -> Tuple[int, int]: ...
+
+class ParticleMdp:
+    """The particle world's augmented MDP (the core of ``tlc/Particle-v0``)."""
+
+    def __init__(self, artifact: Artifact, **kwargs: Any) -> None: ...
+    def reset(self, seed: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], StepInfo]: ...
+    def step(
+        self, action: npt.NDArray[np.float64]
+    ) -> Tuple[npt.NDArray[np.float32], float, bool, bool, StepInfo]: ...
+    @property
+    def observation_size(self) -> int: ...
+    @property
+    def automaton_sizes(self) -> List[int]: ...
+    @property
+    def task_names(self) -> List[str]: ...
+    def layout(self) -> Tuple[List[List[float]], List[List[float]]]: ...
+
+class ParticleVec:
+    """``num_envs`` particle MDPs stepped together in Rust (the core of ``make_vec``)."""
+
+    def __init__(self, artifact: Artifact, num_envs: int, **kwargs: Any) -> None: ...
+    def reset(self, seeds: List[Optional[int]]) -> npt.NDArray[np.float32]: ...
+    def step(
+        self, actions: npt.NDArray[np.float64]
+    ) -> Tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+    ]: ...
+    @property
+    def num_envs(self) -> int: ...
+    @property
+    def observation_size(self) -> int: ...
+    @property
+    def automaton_sizes(self) -> List[int]: ...

@@ -1,0 +1,315 @@
+"""Gymnasium integration: the wrapper for any environment, tlc's environments, and a vector
+environment stepped in Rust.
+
+- :class:`TemporalLogicWrapper` turns a Gymnasium environment with a vector observation into
+  the FSA-augmented MDP of SPEC 7, its reward computed in Rust;
+- ``tlc/Grid-v0`` and ``tlc/Particle-v0`` (:class:`tlc.envs.GridEnv`,
+  :class:`tlc.envs.ParticleEnv`) are registered when ``tlc`` is imported;
+- :func:`make_vec` builds ``tlc/Particle-v0`` as a :class:`ParticleVectorEnv`, every
+  sub-environment stepped by one Rust call with the GIL released.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from . import _tlc
+from ._tlc import Artifact
+from .envs import _BIG, GridEnv, ParticleEnv, automaton_bounds, particle_bounds, resolve_artifact
+
+__all__ = [
+    "GridEnv",
+    "ParticleEnv",
+    "ParticleVectorEnv",
+    "TemporalLogicWrapper",
+    "make_vec",
+]
+
+Variables = Union[Mapping[str, int], Sequence[str], Callable[[Any], Any]]
+
+
+class TemporalLogicWrapper(gymnasium.Wrapper):
+    """An environment with a vector observation as the FSA-augmented MDP of SPEC 7.
+
+    ``artifact`` is a :class:`tlc.Artifact` or a spec (text or a path) compiled on the spot;
+    ``task`` picks a task (default: the root). ``variables`` binds the spec's vars to the
+    observation:
+
+    - a dict ``{var: index}`` (or a list naming each observation component, ``None`` for those
+      the spec does not read): the vars are read from the observation itself, and the guidance
+      gradient is with respect to every observation component;
+    - a callable ``observation -> values``, the values in the order of ``artifact.vars``: the
+      guidance gradient is then with respect to those values. It must pickle (a module-level
+      function, not a lambda) for the wrapper to pickle.
+
+    Each step the automata read the new observation; the reward is SPEC 7's (``"paper"``:
+    equation 7 or 11; ``"potential"``, ``"acceptance"``, ``"progress"``: shaping with
+    discount ``gamma``) and replaces the environment's, which ``info["env_reward"]`` keeps.
+    The observation is the environment's followed by the automaton states (children first, the
+    root last; one-hot blocks, or integers with ``one_hot=False``), then with ``guidance`` ρ of
+    the dense term and its gradient; the observation space says so. The episode is terminated
+    when the environment says so, when the root accepts (``info["success"]``), or, with
+    ``end_on_trap``, when the root enters its trap; it is truncated by the environment or at
+    ``horizon`` steps (default: never). ``info`` holds ``states_before``, ``states``,
+    ``root_edge``, ``sparse``, ``dense`` and ``literal``: the numbers of
+    ``tlc train --trace-rewards``. An environment whose observation is not a 1-D ``Box`` gets a
+    ``Dict`` observation ``{"observation": ..., "automaton": ...}`` (callable ``variables``
+    only).
+    """
+
+    def __init__(
+        self,
+        env: gymnasium.Env,
+        artifact: Any,
+        *,
+        variables: Variables,
+        task: Optional[str] = None,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        one_hot: bool = True,
+        guidance: bool = False,
+        end_on_trap: bool = True,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        horizon: Optional[int] = None,
+    ) -> None:
+        super().__init__(env)
+        if artifact is None:
+            raise _tlc.UsageError("error: the wrapper needs an artifact or a spec")
+        self.artifact = resolve_artifact(artifact)
+        self._settings = dict(
+            task=task,
+            reward=reward,
+            gamma=gamma,
+            w=w,
+            rho_max=rho_max,
+            end_on_trap=end_on_trap,
+            one_hot=one_hot,
+            guidance=guidance,
+        )
+        self._horizon = horizon
+        self.variables = variables
+        space = env.observation_space
+        self._box = isinstance(space, spaces.Box) and len(space.shape) == 1
+        if callable(variables):
+            self._names = list(self.artifact.vars)
+            self._callable = True
+        else:
+            if not self._box:
+                raise _tlc.UsageError(
+                    "error: variables as indices need a 1-D Box observation; pass a callable"
+                )
+            n = space.shape[0]
+            names = [f"obs[{i}]" for i in range(n)]
+            if isinstance(variables, Mapping):
+                for var, index in variables.items():
+                    if not 0 <= int(index) < n:
+                        raise _tlc.UsageError(
+                            f"error: var `{var}` at index {index}, outside the observation of {n}"
+                        )
+                    names[int(index)] = str(var)
+            else:
+                if len(variables) != n:
+                    raise _tlc.UsageError(
+                        f"error: {len(variables)} names for an observation of {n} components"
+                    )
+                names = [names[i] if v is None else str(v) for i, v in enumerate(variables)]
+            self._names = names
+            self._callable = False
+        self._monitor = self._new_monitor()
+        sizes = self._monitor.automaton_sizes
+        lo, hi = automaton_bounds(sizes, one_hot)
+        if guidance:
+            g = len(self._names)
+            lo = np.concatenate([lo, [-rho_max], np.full(g, -_BIG)])
+            hi = np.concatenate([hi, [rho_max], np.full(g, _BIG)])
+        if self._box:
+            dtype = space.dtype if np.issubdtype(space.dtype, np.floating) else np.float64
+            self._dtype = np.dtype(dtype)
+            self.observation_space = spaces.Box(
+                np.concatenate([space.low.astype(np.float64), lo]).astype(dtype),
+                np.concatenate([space.high.astype(np.float64), hi]).astype(dtype),
+                dtype=dtype,
+            )
+        else:
+            self._dtype = np.dtype(np.float64)
+            self.observation_space = spaces.Dict(
+                {"observation": space, "automaton": spaces.Box(lo, hi, dtype=np.float64)}
+            )
+        self._cast = self._box and self._dtype not in (np.float32, np.float64)
+        self._fast = not self._callable and not self._cast
+        self._monitor = self._new_monitor()
+
+    def _new_monitor(self) -> Any:
+        kw = dict(self._settings)
+        if self._horizon is not None:
+            kw["horizon"] = int(self._horizon)
+        kw["float32"] = getattr(self, "_dtype", None) == np.float32
+        return _tlc.Monitor(self.artifact, self._names, **kw)
+
+    @property
+    def automaton_sizes(self) -> List[int]:
+        """The number of states of each automaton, children first, the root last."""
+        return self._monitor.automaton_sizes
+
+    @property
+    def task_names(self) -> List[str]:
+        """The tasks of the automata, in the order of the observation."""
+        return self._monitor.task_names
+
+    @property
+    def automaton_states(self) -> List[int]:
+        """The current automaton states."""
+        return self._monitor.states
+
+    def _hand_on(self, obs: Any, info: Dict[str, Any], call: Any) -> Any:
+        """Runs the monitor's `call` (reset or step) on `obs`; the observation handed on."""
+        if not self._callable:
+            out = call(obs, info)
+        elif self._box:
+            out = call(self.variables(obs), info, obs)  # type: ignore[operator]
+        else:
+            out = call(self.variables(obs), info)  # type: ignore[operator]
+        new = out[0]
+        if not self._box:
+            new = {"observation": obs, "automaton": new[len(self._names):]}
+        elif self._cast:
+            new = new.astype(self._dtype)
+        return (new,) + tuple(out[1:])
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        new, accepted = self._hand_on(obs, info, self._monitor.reset)
+        # the root may accept on s_0 already: the first step then ends the episode
+        info["accepted_at_reset"] = accepted
+        return new, info
+
+    def step(self, action: Any):
+        obs, env_reward, terminated, truncated, info = self.env.step(action)
+        info["env_reward"] = env_reward
+        if self._fast:
+            new, reward, t, tr = self._monitor.step(obs, info)
+        else:
+            new, reward, t, tr = self._hand_on(obs, info, self._monitor.step)
+        return new, reward, terminated or t, truncated or tr, info
+
+    def __getstate__(self) -> Dict[str, Any]:
+        state = dict(self.__dict__)
+        del state["_monitor"]
+        return state
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._monitor = self._new_monitor()
+
+
+class ParticleVectorEnv(VectorEnv):
+    """``num_envs`` copies of ``tlc/Particle-v0`` stepped in Rust: one call per step for all
+    sub-environments, on numpy arrays, with the GIL released.
+
+    Autoreset follows Gymnasium 1.x's default, ``AutoresetMode.NEXT_STEP``: the step after a
+    sub-environment's episode ends (terminated or truncated) resets it, ignores its action, and
+    returns its first observation with reward 0, terminated and truncated False.
+    ``reset(seed=s)`` seeds sub-environment i with ``s + i`` (as ``SyncVectorEnv`` does), so
+    its episodes are those of ``ParticleEnv`` reset with ``seed=s + i``. ``infos`` holds
+    ``success`` (the root accepted at this step). Keyword arguments are ``ParticleEnv``'s.
+    """
+
+    metadata: Dict[str, Any] = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 16,
+        spec: Any = None,
+        *,
+        artifact: Optional[Artifact] = None,
+        task: Optional[str] = None,
+        flat: bool = False,
+        set: Union[Mapping[str, float], Sequence[str], None] = None,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        end_on_trap: bool = True,
+        horizon: int = 150,
+        one_hot: bool = True,
+        guidance: bool = False,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        kwargs = dict(locals())
+        kwargs.pop("self")
+        kwargs.pop("__class__", None)
+        self._kwargs = kwargs
+        art = resolve_artifact(
+            spec, artifact, flat=flat, set=set, default=_tlc.PARTICLE_SPEC, default_name="particle.tl"
+        )
+        self.artifact = art
+        self._vec = _tlc.ParticleVec(
+            art,
+            int(num_envs),
+            task=task,
+            reward=reward,
+            gamma=gamma,
+            w=w,
+            rho_max=rho_max,
+            end_on_trap=end_on_trap,
+            horizon=horizon,
+            one_hot=one_hot,
+            guidance=guidance,
+        )
+        self.num_envs = int(num_envs)
+        self.single_observation_space = particle_bounds(
+            self._vec.automaton_sizes, one_hot, guidance, rho_max
+        )
+        self.single_action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.render_mode = render_mode
+        self._ones = np.ones(self.num_envs, dtype=bool)
+
+    def reset(
+        self,
+        *,
+        seed: Union[int, Sequence[Optional[int]], None] = None,
+        options: Optional[Dict[str, Any]] = None,
+    ):
+        if seed is None:
+            seeds: List[Optional[int]] = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        else:
+            seeds = [None if s is None else int(s) for s in seed]
+        if isinstance(seed, (int, np.integer)):
+            super().reset(seed=int(seed))
+        return self._vec.reset(seeds), {}
+
+    def step(self, actions: Any):
+        a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+        obs, rewards, terminated, truncated, success = self._vec.step(a)
+        return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
+
+    @property
+    def automaton_sizes(self) -> List[int]:
+        """The number of states of each automaton, children first, the root last."""
+        return self._vec.automaton_sizes
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return {"kwargs": self._kwargs}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__init__(**state["kwargs"])  # type: ignore[misc]
+
+
+def make_vec(env_id: str, num_envs: int = 1, **kwargs: Any) -> VectorEnv:
+    """A vector environment: ``tlc/Particle-v0`` as a :class:`ParticleVectorEnv` (stepped in
+    Rust); any other id through ``gymnasium.make_vec`` (its ``vectorization_mode`` and
+    ``vector_kwargs`` apply)."""
+    if env_id in ("tlc/Particle-v0", "Particle-v0"):
+        return ParticleVectorEnv(num_envs, **kwargs)
+    return gymnasium.make_vec(env_id, num_envs=num_envs, **kwargs)
