@@ -126,7 +126,13 @@ def check(
 StepInfo = Dict[str, Any]
 
 class Monitor:
-    """An augmented MDP stepped on observations supplied from Python (the wrapper's core)."""
+    """An augmented MDP stepped on observations supplied from Python (the wrapper's core).
+
+    ``obs`` holds one value per name of ``names`` (spec vars bind by name; a float64 or float32
+    array is read in place). The observation handed on is ``obs`` (or ``join``) followed by the
+    automaton states and, with ``guidance``, ρ of the dense term and its gradient, as float32
+    with ``float32=True`` (else float64).
+    """
 
     def __init__(
         self,
@@ -142,13 +148,18 @@ class Monitor:
         horizon: int = ...,
         one_hot: bool = True,
         guidance: bool = False,
+        float32: bool = False,
     ) -> None: ...
-    def reset(self, obs: npt.NDArray[np.float64]) -> Tuple[npt.NDArray[np.float64], bool, List[int]]:
-        """s_0: (automaton encoding [+ guidance], root accepts, automaton states)."""
+    def reset(
+        self, obs: Any, info: Dict[str, Any], join: Any = None
+    ) -> Tuple[npt.NDArray[np.floating[Any]], bool]:
+        """s_0: sets ``info["states"]``; (the observation handed on, whether the root accepts)."""
     def step(
-        self, obs: npt.NDArray[np.float64]
-    ) -> Tuple[npt.NDArray[np.float64], float, bool, bool, StepInfo]:
-        """s': (automaton encoding [+ guidance], reward, terminated, truncated, info)."""
+        self, obs: Any, info: Dict[str, Any], join: Any = None
+    ) -> Tuple[npt.NDArray[np.floating[Any]], float, bool, bool]:
+        """s': fills ``info`` (``states_before``, ``states``, ``root_edge``, ``sparse``,
+        ``dense``, ``literal``, ``success``); (observation handed on, reward, terminated,
+        truncated)."""
     @property
     def automaton_sizes(self) -> List[int]: ...
     @property
