@@ -212,11 +212,14 @@ def test_callable_variables_guidance_and_dict_observations():
             return self.s, 0.0, False, False, {}
 
     d = tlc.gym.TemporalLogicWrapper(Discrete(), art, variables=lambda s: [s - 10])
-    obs, _ = d.reset()
+    obs, info = d.reset()
     assert set(obs) == {"observation", "automaton"} and obs["observation"] == 10
-    for _ in range(3):
+    assert obs in d.observation_space
+    first = info["states"]
+    for _ in range(3):  # to s = 7, p = -3: `left` is done
         obs, r, term, _, info = d.step(0)
-    assert info["states"] != info["states_before"] or info["root_edge"][0] != info["root_edge"][1] or True
+    assert obs in d.observation_space and obs["observation"] == 7
+    assert info["states"] != first and info["states_before"] == first and not term
     with pytest.raises(tlc.UsageError):
         tlc.gym.TemporalLogicWrapper(Discrete(), art, variables={"p": 0})
     with pytest.raises(tlc.UsageError):
