@@ -3,10 +3,10 @@
     python bench/steps.py [--steps N]
 
 Prints one table: tlc/Particle-v0 as a single env, as a gymnasium SyncVectorEnv of 16 copies,
-as tlc's Rust vector env of 16 (and of 256, whose per-step cost is close to the raw Rust step),
+as tlc's Rust vector env of 16 (and of 256, whose cost per sub-step approaches the Rust step's own),
 and the µs per step of a bare Python environment, the same with an identity gymnasium.Wrapper,
 and with TemporalLogicWrapper (the difference is the wrapper's overhead). Every environment is
-warmed up for WARMUP steps first. The action is constant (the particle ends at a wall), so
+warmed up for WARMUP steps first, and each rate is the best of REPEATS runs. The action is constant (the particle ends at a wall), so
 episodes end at the horizon, 150 steps, and every vector env resets one in 150 sub-steps.
 """
 
@@ -26,19 +26,33 @@ import tlc.gym
 from tlc.envs import ParticleEnv
 
 
+#: Each rate is the best of this many timed runs (the machine is shared: the best run is the
+#: one least disturbed).
+REPEATS = 5
+
+
+def best(run, repeats: int = REPEATS) -> float:
+    """The shortest of `repeats` timings of `run()`."""
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        run()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
 def rate_single(env, steps: int) -> float:
     env.reset(seed=0)
     action = np.array([0.3, -0.2], dtype=np.float32)
-    for _ in range(WARMUP):
-        _, _, term, trunc, _ = env.step(action)
-        if term or trunc:
-            env.reset()
-    t = time.perf_counter()
-    for _ in range(steps):
-        _, _, term, trunc, _ = env.step(action)
-        if term or trunc:
-            env.reset()
-    return steps / (time.perf_counter() - t)
+
+    def run(k=steps):
+        for _ in range(k):
+            _, _, term, trunc, _ = env.step(action)
+            if term or trunc:
+                env.reset()
+
+    run(WARMUP)
+    return steps / best(run)
 
 
 #: Steps (per environment) before timing: each augmented MDP computes the dense guard of an
@@ -50,12 +64,13 @@ def rate_vector(env, steps: int) -> float:
     env.reset(seed=0)
     n = env.num_envs
     actions = np.tile(np.array([0.3, -0.2], dtype=np.float32), (n, 1))
-    for _ in range(WARMUP):
-        env.step(actions)
-    t = time.perf_counter()
-    for _ in range(steps):
-        env.step(actions)
-    return steps * n / (time.perf_counter() - t)
+
+    def run(k=steps):
+        for _ in range(k):
+            env.step(actions)
+
+    run(WARMUP)
+    return steps * n / best(run)
 
 
 class Walk(gymnasium.Env):
@@ -81,15 +96,17 @@ WALK_SPEC = "var p; pred L = p < -1000000; pred R = p > 1000000; task main = F (
 
 def us_per_step(env, steps: int) -> float:
     env.reset(seed=0)
-    t = time.perf_counter()
-    for i in range(steps):
-        env.step(i % 3)
-    return (time.perf_counter() - t) / steps * 1e6
+
+    def run():
+        for i in range(steps):
+            env.step(i % 3)
+
+    return best(run) / steps * 1e6
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--steps", type=int, default=10000)
     args = ap.parse_args()
     s = args.steps
     rows = []
@@ -107,7 +124,7 @@ def main() -> None:
         print(f"{name:44} {r:12,.0f}")
     ratio = rows[2][1] / rows[1][1]
     print(f"{'Rust vector env 16 / SyncVectorEnv 16':44} {ratio:11.1f}x")
-    print(f"{'raw Rust step (from the 256 env, per step)':44} {1e6 / rows[3][1]:9.2f} µs")
+    print(f"{'per sub-step of the 256 env (≈ the Rust step)':44} {1e6 / rows[3][1]:9.2f} µs")
     print()
     art = tlc.compile(WALK_SPEC)
     bare = us_per_step(Walk(), s * 5)

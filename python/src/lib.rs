@@ -1220,7 +1220,7 @@ impl ParticleVec {
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        actions: PyReadonlyArray2<'py, f64>,
+        actions: &Bound<'py, PyArray2<f64>>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f32>>,
         Bound<'py, PyArray1<f64>>,
@@ -1235,7 +1235,11 @@ impl ParticleVec {
                 actions.shape()
             )));
         }
-        let a: Vec<f64> = actions.as_array().iter().copied().collect();
+        // SAFETY: read once, under the GIL, and copied before the GIL is released.
+        let a: Vec<f64> = match unsafe { actions.as_slice() } {
+            Ok(s) => s.to_vec(),
+            Err(_) => actions.readonly().as_array().iter().copied().collect(),
+        };
         let (envs, size) = (&mut self.envs, self.obs_size);
         let (obs, rew, term, trunc, succ) = py.detach(|| {
             let mut obs = Vec::with_capacity(n * size);
