@@ -20,15 +20,8 @@ from stable_baselines3.common.env_util import make_vec_env
 
 import tlc
 import tlc.gym
+from mountaincar_task import SPEC
 
-SPEC = """
-var pos, vel;
-pred back = pos < -0.9;
-pred flag = pos > 0.45;
-task swing = F back;
-task climb = F flag;
-task main = F (swing & F climb);
-"""
 
 
 def make(artifact_json: str):
