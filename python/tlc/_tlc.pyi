@@ -1,10 +1,18 @@
 """Type stubs of ``tlc._tlc``, the Rust extension module (PyO3)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
+
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "__version__", "GRID_SPEC", "PARTICLE_SPEC",
+    "ArtifactError", "HoaError", "SpecError", "TlcError", "TooLargeError", "TraceError",
+    "UsageError", "Artifact", "Monitor", "GridMdp", "ParticleMdp", "ParticleVec", "compile",
+    "compile_formula", "import_hoa", "import_lomap", "equiv", "check",
+]
 
 __version__: str
 #: The paper's grid spec (``fixtures/specs/grid.tl``).
@@ -35,19 +43,20 @@ class TraceError(TlcError): ...
 class TooLargeError(TlcError): ...
 class UsageError(TlcError): ...
 
-Overrides = Union[Mapping[str, float], Sequence[str], None]
-SpecLike = Union[str, "os.PathLike[str]"]
+_Overrides = Union[Mapping[str, float], Sequence[str], None]
+_SpecLike = Union[str, "os.PathLike[str]"]
 
+@final
 class Artifact:
     """A compiled spec (FSA artifact v1): vars, predicates, every task's minimal DFA."""
 
     @staticmethod
-    def load(path: SpecLike) -> Artifact:
+    def load(path: _SpecLike) -> Artifact:
         """Reads and validates an artifact file (``ArtifactError`` names the JSON path)."""
     @staticmethod
     def from_json(text: str, name: str = "<artifact>") -> Artifact:
         """Reads and validates an artifact from its JSON text; ``name`` names it in errors."""
-    def save(self, path: SpecLike) -> None:
+    def save(self, path: _SpecLike) -> None:
         """Writes the JSON atomically (a temporary file beside ``path``, renamed)."""
     def to_json(self) -> str:
         """The JSON, byte for byte what ``tlc compile`` writes."""
@@ -81,15 +90,15 @@ class Artifact:
     @property
     def source_name(self) -> str:
         """The spec's name (its path, or the ``name`` given to ``compile``)."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
     def __hash__(self) -> int: ...
 
 def compile(
-    spec: SpecLike,
+    spec: _SpecLike,
     *,
     flat: bool = False,
     task: Optional[str] = None,
-    set: Overrides = None,
+    set: _Overrides = None,
     max_states: Optional[int] = None,
     name: Optional[str] = None,
 ) -> Artifact:
@@ -117,14 +126,15 @@ def check(
     data: npt.NDArray[np.float64],
     *,
     task: Optional[str] = None,
-    set: Overrides = None,
+    set: _Overrides = None,
     rho_max: float = 100.0,
     max_states: Optional[int] = None,
 ) -> Tuple[str, bool, Optional[float], bool, Optional[int], int]:
     """Low level; see :func:`tlc.check`."""
 
-StepInfo = Dict[str, Any]
+_StepInfo = Dict[str, Any]
 
+@final
 class Monitor:
     """An augmented MDP stepped on observations supplied from Python (the wrapper's core).
 
@@ -134,8 +144,8 @@ class Monitor:
     with ``float32=True`` (else float64).
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         artifact: Artifact,
         names: List[str],
         *,
@@ -149,7 +159,7 @@ class Monitor:
         one_hot: bool = True,
         guidance: bool = False,
         float32: bool = False,
-    ) -> None: ...
+    ) -> Monitor: ...
     def reset(
         self, obs: Any, info: Dict[str, Any], join: Any = None
     ) -> Tuple[npt.NDArray[np.floating[Any]], bool]:
@@ -169,14 +179,28 @@ class Monitor:
     @property
     def states(self) -> List[int]: ...
 
+@final
 class GridMdp:
     """The grid world's augmented MDP (the core of ``tlc/Grid-v0``)."""
 
-    def __init__(self, artifact: Artifact, **kwargs: Any) -> None: ...
+    def __new__(
+        cls,
+        artifact: Artifact,
+        *,
+        task: Optional[str] = None,
+        size: int = 9,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        end_on_trap: bool = True,
+        horizon: int = 100,
+        one_hot: bool = True,
+    ) -> GridMdp: ...
     def reset(
         self, seed: Optional[int] = None, cell: Optional[Tuple[int, int]] = None
-    ) -> Tuple[npt.NDArray[np.float32], StepInfo]: ...
-    def step(self, action: int) -> Tuple[npt.NDArray[np.float32], float, bool, bool, StepInfo]: ...
+    ) -> Tuple[npt.NDArray[np.float32], _StepInfo]: ...
+    def step(self, action: int) -> Tuple[npt.NDArray[np.float32], float, bool, bool, _StepInfo]: ...
     @property
     def automaton_sizes(self) -> List[int]: ...
     @property
@@ -186,14 +210,28 @@ class GridMdp:
     @property
     def cell(self) -> Tuple[int, int]: ...
 
+@final
 class ParticleMdp:
     """The particle world's augmented MDP (the core of ``tlc/Particle-v0``)."""
 
-    def __init__(self, artifact: Artifact, **kwargs: Any) -> None: ...
-    def reset(self, seed: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], StepInfo]: ...
+    def __new__(
+        cls,
+        artifact: Artifact,
+        *,
+        task: Optional[str] = None,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        end_on_trap: bool = True,
+        horizon: int = 150,
+        one_hot: bool = True,
+        guidance: bool = False,
+    ) -> ParticleMdp: ...
+    def reset(self, seed: Optional[int] = None) -> Tuple[npt.NDArray[np.float32], _StepInfo]: ...
     def step(
         self, action: npt.NDArray[np.float64]
-    ) -> Tuple[npt.NDArray[np.float32], float, bool, bool, StepInfo]: ...
+    ) -> Tuple[npt.NDArray[np.float32], float, bool, bool, _StepInfo]: ...
     @property
     def observation_size(self) -> int: ...
     @property
@@ -202,10 +240,25 @@ class ParticleMdp:
     def task_names(self) -> List[str]: ...
     def layout(self) -> Tuple[List[List[float]], List[List[float]]]: ...
 
+@final
 class ParticleVec:
     """``num_envs`` particle MDPs stepped together in Rust (the core of ``make_vec``)."""
 
-    def __init__(self, artifact: Artifact, num_envs: int, **kwargs: Any) -> None: ...
+    def __new__(
+        cls,
+        artifact: Artifact,
+        num_envs: int,
+        *,
+        task: Optional[str] = None,
+        reward: str = "paper",
+        gamma: float = 0.99,
+        w: float = 0.2,
+        rho_max: float = 100.0,
+        end_on_trap: bool = True,
+        horizon: int = 150,
+        one_hot: bool = True,
+        guidance: bool = False,
+    ) -> ParticleVec: ...
     def reset(self, seeds: List[Optional[int]]) -> npt.NDArray[np.float32]: ...
     def step(
         self, actions: npt.NDArray[np.float64]

@@ -15,6 +15,7 @@ arguments, not the episode: an unpickled environment must be reset.
 
 from __future__ import annotations
 
+import os
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import gymnasium
@@ -175,10 +176,9 @@ def particle_bounds(sizes: Sequence[int], one_hot: bool, guidance: bool, rho_max
     """The bounds of a particle observation: px, py ∈ [−1, 1], vx, vy ∈ [−2, 2] (the damped
     speed never exceeds 0.5 / 0.25), the sub-region centres in [−1, 1]², the automaton states,
     then (guidance) ρ ∈ [−ρ_max, ρ_max] and its 18 partial derivatives, any finite float32."""
-    lo = [-1.0, -1.0, -2.0, -2.0] + [-1.0] * 14
-    hi = [1.0, 1.0, 2.0, 2.0] + [1.0] * 14
     alo, ahi = automaton_bounds(sizes, one_hot)
-    lo, hi = np.concatenate([lo, alo]), np.concatenate([hi, ahi])
+    lo = np.concatenate([[-1.0, -1.0, -2.0, -2.0] + [-1.0] * 14, alo])
+    hi = np.concatenate([[1.0, 1.0, 2.0, 2.0] + [1.0] * 14, ahi])
     if guidance:
         lo = np.concatenate([lo, [-rho_max], np.full(18, -_BIG)])
         hi = np.concatenate([hi, [rho_max], np.full(18, _BIG)])

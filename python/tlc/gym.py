@@ -95,7 +95,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         )
         self._horizon = horizon
         self.variables = variables
-        space = env.observation_space
+        space: Any = env.observation_space
         self._box = isinstance(space, spaces.Box) and len(space.shape) == 1
         if callable(variables):
             self._names = list(self.artifact.vars)
@@ -130,7 +130,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
             lo = np.concatenate([lo, [-rho_max], np.full(g, -_BIG)])
             hi = np.concatenate([hi, [rho_max], np.full(g, _BIG)])
         if self._box:
-            dtype = space.dtype if np.issubdtype(space.dtype, np.floating) else np.float64
+            dtype: Any = space.dtype if np.issubdtype(space.dtype, np.floating) else np.float64
             self._dtype = np.dtype(dtype)
             self.observation_space = spaces.Box(
                 np.concatenate([space.low.astype(np.float64), lo]).astype(dtype),
@@ -147,7 +147,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         self._monitor = self._new_monitor()
 
     def _new_monitor(self) -> Any:
-        kw = dict(self._settings)
+        kw: Dict[str, Any] = dict(self._settings)
         if self._horizon is not None:
             kw["horizon"] = int(self._horizon)
         kw["float32"] = getattr(self, "_dtype", None) == np.float32
