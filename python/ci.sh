@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CI of the Python package: a venv (python/.venv, or $TLC_PY_VENV), the package built and
 # installed in release mode (maturin develop), the tlc CLI that the tests compare against,
-# then pytest. Exits non-zero on any failure. About 3-4 minutes on 2 cores from a cold build.
+# mypy's stubtest and mypy, then pytest. Exits non-zero on any failure. From a cold build about
+# 5.5 CPU-minutes (12 min of wall time on this shared 2-core machine at load 8); warm, a minute.
 set -euo pipefail
 cd "$(dirname "$0")"
 root=$(cd .. && pwd)
@@ -11,10 +12,13 @@ python=${PYTHON:-python3}
 if [ ! -x "$venv/bin/python" ]; then
   "$python" -m venv "$venv"
 fi
-"$venv/bin/pip" install -q 'maturin>=1.5,<2' 'numpy>=1.23' 'gymnasium>=1.0,<2' 'pytest>=7'
+"$venv/bin/pip" install -q 'maturin>=1.5,<2' 'numpy>=1.23' 'gymnasium>=1.0,<2' 'pytest>=7' 'mypy>=1.10'
 VIRTUAL_ENV="$venv" "$venv/bin/maturin" develop --release --quiet
 # The CLI, for the tests that compare the module with `tlc compile/check/train --trace-rewards`.
 # Built with the Python crate selected too, so that features unify as in the build above and
 # the library is not compiled a second time (only the binary is).
 (cd "$root" && cargo build --release --quiet -p tlc -p tlc-python --bins)
+# The stubs match the extension module, and the package type-checks against them.
+"$venv/bin/python" -m mypy.stubtest tlc._tlc
+"$venv/bin/python" -m mypy tlc --ignore-missing-imports --no-incremental
 TLC_BIN="$root/target/release/tlc" "$venv/bin/python" -m pytest tests -q -p no:cacheprovider
