@@ -272,21 +272,29 @@ impl PyArtifact {
         Ok(out)
     }
 
-    /// Lomap's FSA mapping as JSON text (`tlc lomap`), for the task or the root.
-    #[pyo3(signature = (task=None))]
-    fn to_lomap(&self, task: Option<&str>) -> PyResult<String> {
+    /// Lomap's FSA (`tlc lomap`), for the task or the root: the YAML document Lomap's
+    /// `Fsa.load_yaml` reads, or (`format="json"`) the same structure as JSON.
+    #[pyo3(signature = (task=None, format="yaml"))]
+    fn to_lomap(&self, task: Option<&str>, format: &str) -> PyResult<String> {
         let t = &self.inner.tasks[self.task_index(task)?];
-        let value = tlc::lomap::to_lomap(&t.name, &t.automaton.automaton, &t.atom_names);
-        let mut text = serde_json::to_string_pretty(&value).expect("JSON values serialize");
-        text.push('\n');
-        Ok(text)
+        let format = match format {
+            "yaml" => tlc::lomap::LomapFormat::Yaml,
+            "json" => tlc::lomap::LomapFormat::Json,
+            other => {
+                return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                    "format must be \"yaml\" or \"json\", not {other:?}"
+                )))
+            }
+        };
+        let value = ok(tlc::lomap::to_lomap(&t.name, &t.automaton.automaton, &t.atom_names))?;
+        Ok(tlc::lomap::write(&value, format))
     }
 
     /// The reward_machines text format (`tlc rm`), for the task or the root.
     #[pyo3(signature = (task=None))]
     fn to_reward_machine(&self, task: Option<&str>) -> PyResult<String> {
         let t = &self.inner.tasks[self.task_index(task)?];
-        Ok(tlc::reward_machine::to_reward_machine(&t.automaton.automaton, &t.atom_names))
+        ok(tlc::reward_machine::to_reward_machine(&t.automaton.automaton, &t.atom_names))
     }
 
     /// Per task, as `tlc stats --json`: name, states, edges, states_total, edges_total.

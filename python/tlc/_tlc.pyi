@@ -64,8 +64,8 @@ class Artifact:
         """HOA v1 of the task, or of the root and every task beneath it (``tlc hoa``)."""
     def to_dot(self, task: Optional[str] = None) -> str:
         """Graphviz DOT (``tlc dot``)."""
-    def to_lomap(self, task: Optional[str] = None) -> str:
-        """Lomap's FSA mapping as JSON text (``tlc lomap``)."""
+    def to_lomap(self, task: Optional[str] = None, format: str = "yaml") -> str:
+        """Lomap's FSA (``tlc lomap``): the YAML document Lomap's loader reads, or ``format="json"``."""
     def to_reward_machine(self, task: Optional[str] = None) -> str:
         """The reward_machines text format (``tlc rm``)."""
     def stats(self) -> List[Dict[str, Any]]:
