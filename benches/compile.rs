@@ -14,6 +14,9 @@ use tlc::automaton::{compile_task, DEFAULT_MAX_STATES};
 use tlc::logic::Spec;
 use tlc::span::Source;
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 fn spec(file: &str) -> (String, Spec) {
     let path = format!("{}/fixtures/specs/{file}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).unwrap();
@@ -45,9 +48,10 @@ fn paper_specs(c: &mut Criterion) {
 }
 
 fn corpus(c: &mut Criterion) {
-    let path = format!("{}/../shared/oracle/spot/corpus/formulas.txt", env!("CARGO_MANIFEST_DIR"));
+    let Some(shared) = common::shared_dir() else { return };
+    let path = shared.join("oracle/spot/corpus/formulas.txt");
     let formulas: Vec<String> = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .lines()
         .filter(|l| !l.trim().is_empty())
         .map(str::to_string)

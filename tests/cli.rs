@@ -4,6 +4,8 @@
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
+mod common;
+
 fn tlc(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_tlc"))
         .args(args)
@@ -293,7 +295,9 @@ fn equiv_of_flat_compositions_and_lomap_files() {
 
 #[test]
 fn import_and_equiv_with_spot_files() {
-    let spot = "../shared/oracle/spot";
+    let Some(shared) = common::shared_dir() else { return };
+    let spot = shared.join("oracle/spot");
+    let spot = spot.to_str().unwrap();
     let phi2 = tmp("phi2.json");
     let out = tlc(
         &["import", &format!("{spot}/paper/phi2.finite.hoa"), "-o", phi2.to_str().unwrap()],

@@ -16,8 +16,9 @@ use tlc::span::Source;
 
 mod common;
 
-fn oracle() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/oracle/spot")
+/// Spot's automata, or `None` (the test skips) when `../shared` is not beside the repository.
+fn oracle() -> Option<PathBuf> {
+    common::shared_dir().map(|d| d.join("oracle/spot"))
 }
 
 fn read(path: &Path) -> Vec<HoaAutomaton> {
@@ -72,13 +73,14 @@ fn check_against_spot(path: &Path, formula: &str) {
 
 #[test]
 fn the_corpus_automata_are_equivalent_and_no_smaller() {
-    let tsv = std::fs::read_to_string(oracle().join("corpus/formulas.tsv")).unwrap();
+    let Some(oracle) = oracle() else { return };
+    let tsv = std::fs::read_to_string(oracle.join("corpus/formulas.tsv")).unwrap();
     let mut count = 0;
     for line in tsv.lines().filter(|l| !l.trim().is_empty()) {
         let cols: Vec<&str> = line.split('\t').collect();
         let (id, formula) = (cols[0], cols[2]);
         for kind in ["finite", "buchi"] {
-            check_against_spot(&oracle().join(format!("corpus/{id}.{kind}.hoa")), formula);
+            check_against_spot(&oracle.join(format!("corpus/{id}.{kind}.hoa")), formula);
         }
         count += 1;
     }
@@ -87,6 +89,7 @@ fn the_corpus_automata_are_equivalent_and_no_smaller() {
 
 #[test]
 fn the_paper_automata_are_equivalent_and_no_smaller() {
+    let Some(oracle) = oracle() else { return };
     for (name, formula) in [
         ("phi1", "F a | F b"),
         ("phi2", "F (c & F d)"),
@@ -99,16 +102,17 @@ fn the_paper_automata_are_equivalent_and_no_smaller() {
         ("particle_flat", "(F r11 | (F r12 & F r13)) & F (r21 & F r22) & (F r31 & F r32)"),
     ] {
         for kind in ["finite", "buchi"] {
-            check_against_spot(&oracle().join(format!("paper/{name}.{kind}.hoa")), formula);
+            check_against_spot(&oracle.join(format!("paper/{name}.{kind}.hoa")), formula);
         }
     }
 }
 
 #[test]
 fn every_oracle_file_converts_or_is_refused_by_name() {
+    let Some(oracle) = oracle() else { return };
     let mut files = Vec::new();
     for dir in ["corpus", "paper", "hoa-features"] {
-        for e in std::fs::read_dir(oracle().join(dir)).unwrap() {
+        for e in std::fs::read_dir(oracle.join(dir)).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "hoa") {
                 files.push(p);

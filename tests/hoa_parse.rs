@@ -11,8 +11,9 @@ use tlc::span::Source;
 
 mod common;
 
-fn oracle() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/oracle/spot")
+/// Spot's automata, or `None` (the test skips) when `../shared` is not beside the repository.
+fn oracle() -> Option<PathBuf> {
+    common::shared_dir().map(|d| d.join("oracle/spot"))
 }
 
 fn hoa_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -31,9 +32,11 @@ fn parse(name: &str, text: &str) -> Vec<HoaAutomaton> {
     parse_hoa(&Source::new(name, text)).unwrap_or_else(|e| panic!("{name}:\n{}", e.render()))
 }
 
-fn feature(name: &str) -> Vec<HoaAutomaton> {
-    let path = oracle().join("hoa-features").join(name);
-    parse(name, &std::fs::read_to_string(&path).unwrap())
+fn feature(oracle: &Path, name: &str) -> Vec<HoaAutomaton> {
+    let path = oracle.join("hoa-features").join(name);
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    parse(name, &text)
 }
 
 #[track_caller]
@@ -63,10 +66,11 @@ fn letters(label: &Label, aps: u32, aliases: &[(String, Label)]) -> Vec<u64> {
 
 #[test]
 fn every_oracle_file_parses() {
+    let Some(oracle) = oracle() else { return };
     let mut files = Vec::new();
-    hoa_files(&oracle(), &mut files);
+    hoa_files(&oracle, &mut files);
     files.sort();
-    assert!(files.len() >= 440, "only {} HOA files under {}", files.len(), oracle().display());
+    assert!(files.len() >= 440, "only {} HOA files under {}", files.len(), oracle.display());
     let mut automata = 0;
     for path in &files {
         let name = path.file_name().unwrap().to_str().unwrap();
@@ -87,7 +91,8 @@ fn every_oracle_file_parses() {
 
 #[test]
 fn aliases_are_kept_and_resolved() {
-    let a = &feature("aliases_Hb.finite.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "aliases_Hb.finite.hoa")[0];
     assert_eq!(a.aliases.len(), 8);
     assert_eq!(a.aliases[4], ("4".to_string(), and(and(Label::Ap(0), Label::Ap(1)), Label::Ap(2))));
     // @7 = !@6&!@5&...&!@0 is the set of letters none of @0..@6 covers.
@@ -109,14 +114,15 @@ fn aliases_are_kept_and_resolved() {
         a.properties,
         ["trans-labels", "explicit-labels", "state-acc", "complete", "deterministic"]
     );
-    let one_line = &feature("aliases_one_line_Hbl.hoa")[0];
+    let one_line = &feature(&oracle, "aliases_one_line_Hbl.hoa")[0];
     assert_eq!(one_line.aliases.len(), 4);
     assert_eq!(one_line.body.len(), 4);
 }
 
 #[test]
 fn streams_hold_several_automata() {
-    let names: Vec<_> = feature("multi_automaton_stream.hoa")
+    let Some(oracle) = oracle() else { return };
+    let names: Vec<_> = feature(&oracle, "multi_automaton_stream.hoa")
         .into_iter()
         .map(|a| (a.name.unwrap(), a.acc_name.unwrap().0, a.body.len()))
         .collect();
@@ -128,7 +134,7 @@ fn streams_hold_several_automata() {
             ("a U b".to_string(), "Buchi".to_string(), 2)
         ]
     );
-    let one_line = feature("one_line_Hl_two_automata.hoa");
+    let one_line = feature(&oracle, "one_line_Hl_two_automata.hoa");
     assert_eq!(one_line.len(), 2);
     let gb = &one_line[0];
     assert_eq!(gb.acc_name, Some(("generalized-Buchi".to_string(), vec!["2".to_string()])));
@@ -149,7 +155,8 @@ fn streams_hold_several_automata() {
 
 #[test]
 fn quoted_names_are_unescaped() {
-    let a = &feature("quoted_ap_names_escapes.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "quoted_ap_names_escapes.hoa")[0];
     assert_eq!(a.aps, ["a b", "G1", "c\"d", "e\\f"]);
     assert_eq!(a.name.as_deref(), Some(r#""a b" U ("G1" & "c\"d" & "e\\f")"#));
     // `0&!1 | 0&!2 | 0&!3`: AP 0 and not all of 1..3.
@@ -160,28 +167,31 @@ fn quoted_names_are_unescaped() {
 
 #[test]
 fn several_start_lines_and_state_names() {
-    let a = &feature("multi_initial_named_states.handwritten.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "multi_initial_named_states.handwritten.hoa")[0];
     assert_eq!(a.start, [[0], [1]]);
     let names: Vec<_> = a.body.iter().map(|s| s.name.as_deref()).collect();
     assert_eq!(names, [Some("wait_a"), Some("wait_b"), Some("goal")]);
     assert_eq!(a.body[2].marks, Some(vec![0]));
     assert_eq!(a.body[0].marks, None);
-    let merged = &feature("state_names_merged_initial.spot.hoa")[0];
+    let merged = &feature(&oracle, "state_names_merged_initial.spot.hoa")[0];
     assert_eq!(merged.start.len(), 1);
 }
 
 #[test]
 fn universal_branching() {
-    let a = &feature("univ_branch_alternating_cobuchi.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "univ_branch_alternating_cobuchi.hoa")[0];
     let targets: Vec<_> = a.body[0].edges.iter().map(|e| e.targets.clone()).collect();
     assert_eq!(targets, [vec![0], vec![0, 1, 2], vec![0, 2], vec![0, 1]]);
     assert_eq!(a.acceptance, AccCond::Fin { set: 0, negated: false });
-    assert_eq!(feature("univ_initial_state.hoa")[0].start, [[0, 1]]);
+    assert_eq!(feature(&oracle, "univ_initial_state.hoa")[0].start, [[0, 1]]);
 }
 
 #[test]
 fn implicit_labels_read_letter_k() {
-    let a = &feature("implicit_labels_Hi.finite.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "implicit_labels_Hi.finite.hoa")[0];
     assert_eq!(a.aps, ["b", "a"]);
     let targets: Vec<Vec<u32>> =
         a.body.iter().map(|s| s.edges.iter().map(|e| e.targets[0]).collect()).collect();
@@ -193,19 +203,20 @@ fn implicit_labels_read_letter_k() {
             assert_eq!(letters(&a.edge_label(state, k), 2, &[]), [k as u64]);
         }
     }
-    let gb = &feature("implicit_labels_trans_acc_generalized_buchi_Hi.hoa")[0];
+    let gb = &feature(&oracle, "implicit_labels_trans_acc_generalized_buchi_Hi.hoa")[0];
     let marks: Vec<_> = gb.body[0].edges.iter().map(|e| e.marks.clone()).collect();
     assert_eq!(marks, [None, Some(vec![0]), Some(vec![1]), Some(vec![0, 1])]);
 }
 
 #[test]
 fn false_labels_state_labels_and_trivial_acceptance() {
-    let a = &feature("ltlf_final_dead_end_false_selfloop.finite.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let a = &feature(&oracle, "ltlf_final_dead_end_false_selfloop.finite.hoa")[0];
     assert_eq!(a.body[0].edges[0].label, Some(Label::False));
     assert_eq!(a.body[0].edges[0].targets, [0]);
     assert_eq!(a.body[2].edges[0].label, Some(Label::True));
 
-    let k = &feature("state_labels_Hk_acc_all.hoa")[0];
+    let k = &feature(&oracle, "state_labels_Hk_acc_all.hoa")[0];
     assert_eq!(k.acceptance_sets, 0);
     assert_eq!(k.acceptance, AccCond::True);
     assert_eq!(k.body[0].label, Some(Label::Ap(0)));
@@ -213,15 +224,16 @@ fn false_labels_state_labels_and_trivial_acceptance() {
     assert_eq!(k.body[1].edges[0].label, None);
     assert_eq!(k.edge_label(&k.body[1], 0), and(Label::Ap(0), Label::Ap(1)));
 
-    let empty = &feature("false_state_without_edges.hoa")[0];
+    let empty = &feature(&oracle, "false_state_without_edges.hoa")[0];
     assert!(empty.aps.is_empty() && empty.body[0].edges.is_empty());
-    let none = &feature("true_colored_no_ap.hoa")[0];
+    let none = &feature(&oracle, "true_colored_no_ap.hoa")[0];
     assert!(none.aps.is_empty());
 }
 
 #[test]
 fn acceptance_conditions() {
-    let g = &feature("generic_acceptance_no_acc_name.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let g = &feature(&oracle, "generic_acceptance_no_acc_name.hoa")[0];
     assert_eq!(g.acc_name, None);
     let inf = |set| Box::new(AccCond::Inf { set, negated: false });
     let fin = |set| Box::new(AccCond::Fin { set, negated: false });
@@ -229,9 +241,13 @@ fn acceptance_conditions() {
         g.acceptance,
         AccCond::And(Box::new(AccCond::Or(fin(0), inf(1))), Box::new(AccCond::Or(inf(2), fin(3))))
     );
-    let p = &feature("parity_min_even_trans_acc.hoa")[0];
+    let p = &feature(&oracle, "parity_min_even_trans_acc.hoa")[0];
     assert_eq!(p.acc_name.as_ref().unwrap().0, "parity");
     assert_eq!(p.acc_name.as_ref().unwrap().1[..2], ["min".to_string(), "even".to_string()]);
+}
+
+#[test]
+fn acceptance_expressions() {
     let src =
         Source::new("t.hoa", "HOA: v1 Acceptance: 2 (Fin(!0) | t) & Inf(!1) | f --BODY-- --END--");
     let a = &parse_hoa(&src).unwrap()[0];
@@ -253,10 +269,11 @@ fn acceptance_conditions() {
 
 #[test]
 fn version_properties_and_other_headers() {
-    let v11 = &feature("hoa_v1.1_negated_properties_H1.1.hoa")[0];
+    let Some(oracle) = oracle() else { return };
+    let v11 = &feature(&oracle, "hoa_v1.1_negated_properties_H1.1.hoa")[0];
     assert_eq!(v11.version, "v1.1");
     assert!(v11.properties.contains(&"!complete".to_string()));
-    let game = &feature("game_spot_state_player.hoa")[0];
+    let game = &feature(&oracle, "game_spot_state_player.hoa")[0];
     assert_eq!(
         game.other_headers,
         [
@@ -264,18 +281,22 @@ fn version_properties_and_other_headers() {
             ("controllable-AP".to_string(), "0".to_string())
         ]
     );
-    let hl = &feature("highlight_states_edges_H1.1.hoa")[0];
+    let hl = &feature(&oracle, "highlight_states_edges_H1.1.hoa")[0];
     assert_eq!(
         hl.other_headers[1],
         ("spot.highlight.edges".to_string(), "1 2 2 2 3 2".to_string())
     );
-    let words = &feature("check_all_accepted_rejected_words.hoa")[0];
+    let words = &feature(&oracle, "check_all_accepted_rejected_words.hoa")[0];
     assert_eq!(
         words.other_headers[0],
         ("spot-accepted-word".to_string(), "\"a & b; a & b; cycle{!a & !b}\"".to_string())
     );
-    let mealy = &feature("mealy_controllable_ap.hoa")[0];
+    let mealy = &feature(&oracle, "mealy_controllable_ap.hoa")[0];
     assert_eq!(mealy.other_headers, [("controllable-AP".to_string(), "1".to_string())]);
+}
+
+#[test]
+fn unknown_headers_are_kept() {
     let tool = parse(
         "t.hoa",
         "HOA: v1 tool: \"ltl2tgba\" \"2.12\" x-flag: t 3 foo \"s\" Acceptance: 0 t --BODY-- --END--",
@@ -474,6 +495,7 @@ fn every_invalid_fixture_renders_as_its_golden() {
 
 #[test]
 fn no_input_makes_the_parser_panic() {
+    let Some(oracle) = oracle() else { return };
     // Every prefix and many one-character edits of a few feature files are read or rejected,
     // and every rejection renders.
     let inserts = [
@@ -509,7 +531,7 @@ fn no_input_makes_the_parser_panic() {
         "implicit_labels_trans_acc_generalized_buchi_Hi.hoa",
         "quoted_ap_names_escapes.hoa",
     ] {
-        let text = std::fs::read_to_string(oracle().join("hoa-features").join(name)).unwrap();
+        let text = std::fs::read_to_string(oracle.join("hoa-features").join(name)).unwrap();
         let cuts: Vec<usize> = (0..=text.len()).filter(|&k| text.is_char_boundary(k)).collect();
         for &k in &cuts {
             let inputs = std::iter::once(text[..k].to_string())

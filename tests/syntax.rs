@@ -5,6 +5,8 @@ use std::path::Path;
 
 use tlc::span::Source;
 
+mod common;
+
 /// The normalised formula of a bare formula, as text.
 fn norm(text: &str) -> String {
     let spec = tlc::load_formula(&Source::new("<formula>", text))
@@ -130,8 +132,8 @@ fn grid_spec_normalises_as_written() {
 
 #[test]
 fn spot_corpus_formulas_parse_and_round_trip() {
-    let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/oracle/spot/corpus/formulas.txt");
+    let Some(shared) = common::shared_dir() else { return };
+    let path = shared.join("oracle/spot/corpus/formulas.txt");
     let corpus = std::fs::read_to_string(&path).unwrap_or_else(|e| {
         panic!("the Spot corpus is read in place from {}: {e}", path.display())
     });

@@ -1,8 +1,34 @@
-//! Random formulas and trajectories shared by the property tests.
+//! Random formulas and trajectories shared by the property tests, golden files, and the
+//! reference data beside the repository (`../shared`).
 #![allow(dead_code)]
+
+use std::io::Write;
+use std::path::PathBuf;
 
 use proptest::prelude::*;
 use tlc::eval::Trace;
+
+/// `../shared` beside the repository (Spot's automata in `oracle/`), or `None` when it is not
+/// there, as in a user's clone: the calling test then skips, with a one-line notice on standard
+/// error. With `TLC_REQUIRE_SHARED=1` (CI, `.ci/run`) a missing `../shared` fails the test.
+pub fn shared_dir() -> Option<PathBuf> {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = repo.parent().unwrap_or(repo).join("shared");
+    if dir.join("oracle").is_dir() {
+        return Some(dir);
+    }
+    let test = std::thread::current().name().unwrap_or("a test").to_string();
+    if std::env::var_os("TLC_REQUIRE_SHARED").is_some_and(|v| v == "1") {
+        panic!("{test}: {} is missing and TLC_REQUIRE_SHARED=1", dir.display());
+    }
+    // straight to the file descriptor: the test harness captures `eprintln!` of passing tests
+    let _ = writeln!(
+        std::io::stderr(),
+        "skipped {test}: no {} (set TLC_REQUIRE_SHARED=1 to fail instead)",
+        dir.display()
+    );
+    None
+}
 
 pub const COLUMNS: [&str; 5] = ["a", "b", "c", "x", "y"];
 
