@@ -380,3 +380,105 @@ fn import_and_equiv_with_spot_files() {
         tlc(&["equiv", hoa.to_str().unwrap(), &format!("{}#phi2", art.to_str().unwrap())], None);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
 }
+
+#[test]
+fn no_command_writes_over_its_own_input() {
+    let dir = tmp("overwrite");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("g.tl");
+    let original =
+        std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(GRID)).unwrap();
+    std::fs::write(&spec, &original).unwrap();
+    let art = dir.join("g.json");
+    assert_eq!(
+        tlc(&["compile", spec.to_str().unwrap(), "-o", art.to_str().unwrap()], None).status.code(),
+        Some(0)
+    );
+    let artifact = std::fs::read(&art).unwrap();
+    // the same file by another name: a symbolic link and a hard link
+    let (sym, hard) = (dir.join("sym.json"), dir.join("hard.json"));
+    let _ = std::fs::remove_file(&sym);
+    let _ = std::fs::remove_file(&hard);
+    std::os::unix::fs::symlink(&spec, &sym).unwrap();
+    std::fs::hard_link(&spec, &hard).unwrap();
+    let dotted = format!("{}/./g.tl", dir.display());
+    let s = spec.to_str().unwrap();
+    let a = art.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["compile", s, "-o", s], "is the input"),
+        (vec!["compile", s, "--output", &dotted], "is the input"),
+        (vec!["compile", s, "-o", sym.to_str().unwrap()], "(a symbolic link to it)"),
+        (vec!["compile", s, "-o", hard.to_str().unwrap()], "(a hard link to it)"),
+        (vec!["hoa", s, "-o", hard.to_str().unwrap()], "(a hard link to it)"),
+        (vec!["dot", a, "-o", a], "is the input"),
+        (vec!["lomap", s, "-o", sym.to_str().unwrap()], "symbolic link"),
+        (vec!["rm", a, "-o", a], "is the input"),
+        (vec!["import", a, "-o", a], "is the input"),
+        (
+            vec!["train", "--env", "grid", "--fsa", s, "--trace-rewards", s, "--out", a],
+            "is the input",
+        ),
+        (vec!["train", "--env", "grid", "--fsa", a, "--out", a], "is the input"),
+    ];
+    for (args, says) in &cases {
+        let out = tlc(args, None);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("writing it would destroy the input") && err.contains(says),
+            "{args:?}: {err}"
+        );
+        assert_eq!(std::fs::read(&spec).unwrap(), original, "{args:?} changed the spec");
+        assert_eq!(std::fs::read(&art).unwrap(), artifact, "{args:?} changed the artifact");
+    }
+    // a run directory's files are inputs of `plot` and of a train that reads its config
+    let run = dir.join("run");
+    let r = run.to_str().unwrap();
+    let config = dir.join("tiny.toml");
+    std::fs::write(&config, "[q]\nupdates = 2000\nlog_every = 1000\n").unwrap();
+    let out = tlc(
+        &["train", "--env", "grid", "--fsa", a, "--config", config.to_str().unwrap(), "--out", r],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let metrics = std::fs::read(run.join("metrics.csv")).unwrap();
+    let run_config = run.join("config.toml");
+    for args in [
+        vec!["plot", r, "-o", run.join("metrics.csv").to_str().unwrap()],
+        vec!["plot", r, "-o", r],
+        vec![
+            "train",
+            "--env",
+            "grid",
+            "--fsa",
+            a,
+            "--config",
+            run_config.to_str().unwrap(),
+            "--out",
+            r,
+        ],
+    ] {
+        let out = tlc(&args, None);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out.stderr));
+        assert!(text(&out.stderr).contains("would destroy the input"), "{args:?}");
+        assert_eq!(std::fs::read(run.join("metrics.csv")).unwrap(), metrics, "{args:?}");
+    }
+    // a grid run does not write fsa.json: its artifact may live in the run directory
+    let inside = run.join("fsa.json");
+    std::fs::copy(&art, &inside).unwrap();
+    let out = tlc(
+        &[
+            "train",
+            "--env",
+            "grid",
+            "--fsa",
+            inside.to_str().unwrap(),
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            r,
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}

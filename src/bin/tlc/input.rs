@@ -1,6 +1,7 @@
 //! Reading inputs (a path, or `-` for standard input) and writing outputs atomically.
 
 use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use tlc::artifact::Artifact;
@@ -8,7 +9,7 @@ use tlc::logic::parse_override;
 use tlc::span::Source;
 use tlc::{Error, ErrorKind, Result};
 
-use crate::args::SpecArgs;
+use crate::args::{Command, EnvArg, SpecArgs};
 
 /// Reads `path` (or standard input for `-`) into a source named after it.
 pub fn read_source(path: &str) -> Result<Arc<Source>> {
@@ -73,4 +74,121 @@ pub fn write_output(path: &str, text: &str) -> Result<()> {
         let _ = std::fs::remove_file(&tmp);
         io(e)
     })
+}
+
+/// The files a command reads and the files it writes (`-` and absent options left out), for
+/// [`refuse_overwrite`]. A run directory (`train --out`) writes the files of SPEC 9 in it; on
+/// `--resume` its `config.toml` and `fsa.json` are the run's own, read and written back.
+pub fn files(command: &Command) -> (Vec<PathBuf>, Vec<PathBuf>) {
+    fn paths<'a>(v: impl IntoIterator<Item = Option<&'a str>>) -> Vec<PathBuf> {
+        v.into_iter().flatten().filter(|p| *p != "-").map(PathBuf::from).collect()
+    }
+    match command {
+        Command::Compile(a) => (paths([a.input.spec.as_deref()]), paths([Some(&*a.output)])),
+        Command::Dot(a) | Command::Hoa(a) | Command::Lomap(a) | Command::Rm(a) => {
+            (paths([Some(&*a.input)]), paths([Some(&*a.output)]))
+        }
+        Command::Import(a) => (paths([Some(&*a.input)]), paths([Some(&*a.output)])),
+        Command::Plot(a) => {
+            let mut inputs = Vec::new();
+            for dir in &a.runs {
+                let dir = Path::new(dir);
+                inputs.extend([
+                    dir.to_path_buf(),
+                    dir.join("metrics.csv"),
+                    dir.join("summary.json"),
+                ]);
+            }
+            (inputs, paths([Some(&*a.output)]))
+        }
+        Command::Train(a) => {
+            let inputs = paths([a.fsa.as_deref(), a.config.as_deref()]);
+            let out = Path::new(&a.out);
+            let mut outputs = vec![out.to_path_buf()];
+            outputs.extend(paths([a.trace_rewards.as_deref()]));
+            let written: &[&str] = match a.env {
+                EnvArg::Grid => &GRID_RUN_FILES,
+                EnvArg::Particle => &PPO_RUN_FILES,
+            };
+            for name in written {
+                if !(a.resume && matches!(*name, "config.toml" | "fsa.json")) {
+                    outputs.push(out.join(name));
+                }
+            }
+            (inputs, outputs)
+        }
+        Command::Check(_)
+        | Command::Stats(_)
+        | Command::Equiv(_)
+        | Command::Eval(_)
+        | Command::Demo(_) => (Vec::new(), Vec::new()),
+    }
+}
+
+/// What `tlc train` writes in its run directory: a grid run, a PPO run.
+const GRID_RUN_FILES: [&str; 7] = [
+    "config.toml",
+    "metrics.csv",
+    "summary.json",
+    "qtable.json",
+    "learning_curve.png",
+    "trajectories.png",
+    "arrow_maps.png",
+];
+const PPO_RUN_FILES: [&str; 8] = [
+    "config.toml",
+    "fsa.json",
+    "task.txt",
+    "metrics.csv",
+    "checkpoint.json",
+    "summary.json",
+    "learning_curve.png",
+    "trajectories.png",
+];
+
+/// Refuses, before anything is read, a command that would write over one of its own inputs:
+/// an output that is an input, by name or through a symbolic or hard link (same device and
+/// inode). Only regular files and directories count as inputs (`/dev/stdin` is no file to lose).
+pub fn refuse_overwrite(command: &Command) -> Result<()> {
+    let (inputs, outputs) = files(command);
+    for output in &outputs {
+        for input in &inputs {
+            if same_file(input, output) {
+                let (i, o) = (input.display(), output.display());
+                let link = if std::fs::symlink_metadata(output).is_ok_and(|m| m.is_symlink()) {
+                    " (a symbolic link to it)"
+                } else if std::fs::canonicalize(input).ok() != std::fs::canonicalize(output).ok() {
+                    " (a hard link to it)"
+                } else {
+                    ""
+                };
+                let what = format!(
+                    "the output `{o}` is the input `{i}`{link}: writing it would destroy the input"
+                );
+                return Err(Error::new(ErrorKind::Usage, what)
+                    .with_help("choose another output file; nothing was read or written"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` are the same existing regular file or directory.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    if !(ma.is_file() || ma.is_dir()) {
+        return false;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = mb;
+        matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
+    }
 }

@@ -30,6 +30,7 @@ pub fn print_line(out: &mut impl Write, line: &str) -> tlc::Result<()> {
 }
 
 fn run(cli: Cli) -> tlc::Result<Outcome> {
+    input::refuse_overwrite(&cli.command)?;
     let mut out = std::io::stdout().lock();
     match &cli.command {
         Command::Check(args) => cmd::check::run(args, &mut out),
