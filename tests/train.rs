@@ -247,10 +247,43 @@ fn demo_prints_the_table_and_writes_the_plots() {
     let o = tlc(&["demo", "--seeds", "1", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let table = String::from_utf8(o.stdout).unwrap();
+    // what works leads, the paper's settings follow as the comparison, each row with a reason
+    let rows: Vec<&str> =
+        table.lines().filter(|l| l.starts_with("| ") && !l.contains("---")).collect();
+    let cells = |r: &str| {
+        r.trim_matches(|c| c == '|' || c == ' ')
+            .split(" | ")
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    let order: Vec<(String, String)> =
+        rows[1..].iter().map(|r| (cells(r)[0].clone(), cells(r)[1].clone())).collect();
+    let expected = [
+        ("shortest", "hierarchical"),
+        ("shortest", "flat"),
+        ("paper", "hierarchical"),
+        ("paper", "flat"),
+    ];
+    assert_eq!(order, expected.map(|(s, v)| (s.to_string(), v.to_string())), "{table}");
+    assert_eq!(cells(rows[0]).last().unwrap(), "why");
+    for r in &rows[1..] {
+        assert!(cells(r).last().unwrap().len() > 40, "a reason on every row: {r}");
+    }
     assert!(table.contains("| shortest | hierarchical | 1.00 |"), "{table}");
     assert!(table.contains("| shortest | flat | 1.00 |"), "{table}");
+    // it ends by pointing to the plots it wrote, each of which exists
+    let plots: Vec<&str> = table
+        .lines()
+        .skip_while(|l| *l != "Plots:")
+        .skip(1)
+        .filter_map(|l| l.trim_start().split("  ").next().filter(|p| p.ends_with(".png")))
+        .collect();
+    assert_eq!(plots.len(), 5, "{table}");
+    for p in &plots {
+        assert!(std::path::Path::new(p).exists(), "{p}");
+    }
     for f in ["learning_curves_paper.png", "learning_curves_shortest.png"] {
-        assert!(out.join(f).exists(), "{f}");
+        assert!(plots.contains(&out.join(f).to_str().unwrap()), "{f}: {table}");
     }
     assert!(out.join("paper-flat-seed0/summary.json").exists());
 }

@@ -51,9 +51,9 @@ pub enum Command {
     /// Overlay the learning curves of several runs (episode length mean ± std against policy
     /// updates) on one PNG.
     Plot(PlotArgs),
-    /// Compile the embedded grid spec (hierarchical and flat), train both with the paper's
-    /// settings and with those that reach the optimum, print a table, and write the runs and
-    /// plots to a folder.
+    /// Compile the embedded grid spec (hierarchical and flat), train both with the settings
+    /// that reach the optimum and then with the paper's for comparison, print a table (a reason
+    /// on each row), and write the runs and plots to a folder (their paths printed last).
     Demo(DemoArgs),
     /// Import automata from HOA (every automaton of the stream) or a Lomap-style file.
     ///

@@ -27,18 +27,41 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         ("hierarchical", Artifact::compile(&spec, &[], root, false, DEFAULT_MAX_STATES)?),
         ("flat", Artifact::compile(&spec, &[], root, true, DEFAULT_MAX_STATES)?),
     ];
+    // What works first, then the paper's values as the comparison (SPEC 9, 10).
     let settings = [
-        ("paper", GridConfig::default()),
-        ("shortest", GridConfig::from_toml("configs/grid-shortest.toml (embedded)", SHORTEST)?),
+        (
+            "shortest",
+            GridConfig::from_toml("configs/grid-shortest.toml (embedded)", SHORTEST)?,
+            "reward paid at acceptance (with shaping), so shortest paths are optimal; rate 1 is \
+             exact on a deterministic grid",
+        ),
+        (
+            "paper",
+            GridConfig::default(),
+            "learning rate 0.03 leaves Q unconverged after 1.5e5 updates, and the paper's reward \
+             can pay hovering more than finishing",
+        ),
     ];
     let dir = Path::new(&args.out);
-    print_line(out, "| settings | variant | success (per seed) | episode length | optimality gap (per seed) | wall time (median) |")?;
-    print_line(out, "|---|---|---|---|---|---|")?;
-    for (setting, config) in &settings {
+    print_line(
+        out,
+        &format!(
+            "The paper's grid task (section 6.1.1), hierarchical and flat, tabular Q-learning, \
+             {} seed{} each.\nFirst the settings that reach the optimum \
+             (configs/grid-shortest.toml), then the paper's settings for comparison.\n",
+            args.seeds,
+            if args.seeds == 1 { "" } else { "s" }
+        ),
+    )?;
+    print_line(out, "| settings | variant | success (per seed) | episode length | optimality gap (per seed) | wall time (median) | why |")?;
+    print_line(out, "|---|---|---|---|---|---|---|")?;
+    let mut figures = Vec::new();
+    for (setting, config, why) in &settings {
         let mut curves = Vec::new();
         for (variant, artifact) in &variants {
             let (mut success, mut lengths, mut gaps, mut times, mut runs) =
                 (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let mut optimal = true;
             for seed in 0..args.seeds {
                 let config = GridConfig { seed, ..config.clone() };
                 let run = dir.join(format!("{setting}-{variant}-seed{seed}"));
@@ -46,6 +69,7 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
                 let s = train_grid(artifact, artifact.root.index(), &config, &run, None, |_| {})?;
                 times.push(start.elapsed().as_secs_f64());
                 success.push(format!("{:.2}", s.success_rate));
+                optimal &= s.success_rate == 1.0 && s.optimality_gap_mean == 0.0;
                 lengths.extend(s.evaluation.iter().map(|e| e.length as f64));
                 gaps.push(if s.optimality_gap_mean.is_nan() {
                     "–".to_string()
@@ -56,10 +80,18 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
             }
             times.sort_by(f64::total_cmp);
             let (lm, ls) = mean_std(&lengths);
+            // the reason holds for what was measured: say so when a run departs from it
+            let why = match (*setting, optimal) {
+                ("shortest", false) => {
+                    format!("{why} (expected 100% at the optimum: not reached here)")
+                }
+                ("paper", true) => "the paper's values, optimal here too".to_string(),
+                _ => why.to_string(),
+            };
             print_line(
                 out,
                 &format!(
-                    "| {setting} | {variant} | {} | {lm:.1} ± {ls:.1} | {} | {:.0} ms |",
+                    "| {setting} | {variant} | {} | {lm:.1} ± {ls:.1} | {} | {:.0} ms | {why} |",
                     success.join(" "),
                     gaps.join(" "),
                     times[times.len() / 2] * 1e3
@@ -70,11 +102,31 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         let figure = dir.join(format!("learning_curves_{setting}.png"));
         let title = format!("Grid, {setting} settings: episode length (mean ± std over seeds)");
         tlc::plot::learning_curves(&figure, &title, &curves)?;
+        figures.push(figure);
+    }
+    print_line(out, "\nPlots:")?;
+    let shortest =
+        |variant: &str, file: &str| dir.join(format!("shortest-{variant}-seed0")).join(file);
+    let plots = [
+        (figures[0].clone(), "learning curves, settings that reach the optimum"),
+        (figures[1].clone(), "learning curves, the paper's settings"),
+        (
+            shortest("hierarchical", "trajectories.png"),
+            "greedy episodes over the regions (hierarchical)",
+        ),
+        (
+            shortest("hierarchical", "arrow_maps.png"),
+            "sub-policies per automaton state (the paper's Figure 3)",
+        ),
+        (shortest("flat", "trajectories.png"), "greedy episodes over the regions (flat)"),
+    ];
+    for (path, what) in plots {
+        print_line(out, &format!("  {}  {what}", path.display()))?;
     }
     print_line(
         out,
         &format!(
-            "\nRuns (config.toml, metrics.csv, summary.json, trajectories.png, arrow_maps.png) and learning_curves_*.png are in {}",
+            "Every run (config.toml, metrics.csv, summary.json, qtable.json and its PNGs) is in {}/SETTINGS-VARIANT-seedN/",
             dir.display()
         ),
     )?;
