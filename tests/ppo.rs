@@ -77,6 +77,11 @@ fn bad_configs_name_the_field() {
     ] {
         let e = PpoConfig::from_toml("run.toml", text).unwrap_err();
         assert!(e.message().contains(field), "{text:?}: {}", e.message());
+        // located on the line that sets it
+        let key = field.rsplit('.').next().unwrap();
+        let line = text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        let at = e.location().unwrap_or_default();
+        assert!(at.starts_with(&format!("run.toml:{line}:")), "{text:?}: {}", e.render());
     }
     let ok = PpoConfig::from_toml("run.toml", "ent_coef = 0.0\n[mdp]\nreward = \"potential\"\n");
     assert_eq!(ok.unwrap().ent_coef, 0.0);

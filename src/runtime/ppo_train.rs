@@ -211,11 +211,7 @@ impl Default for PpoConfig {
 impl PpoConfig {
     /// Reads a TOML config; errors say which field is wrong.
     pub fn from_toml(name: &str, text: &str) -> Result<PpoConfig> {
-        let config: PpoConfig = toml::from_str(text).map_err(|e| {
-            Error::new(ErrorKind::Usage, format!("{name}: {}", e.to_string().trim_end()))
-        })?;
-        config.check()?;
-        Ok(config)
+        super::read_config(name, text, PpoConfig::check)
     }
 
     /// The config as TOML (what `config.toml` holds).

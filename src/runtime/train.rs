@@ -122,11 +122,7 @@ impl Default for GridConfig {
 impl GridConfig {
     /// Reads a TOML config; errors say which field is wrong.
     pub fn from_toml(name: &str, text: &str) -> Result<GridConfig> {
-        let config: GridConfig = toml::from_str(text).map_err(|e| {
-            Error::new(ErrorKind::Usage, format!("{name}: {}", e.to_string().trim_end()))
-        })?;
-        config.check()?;
-        Ok(config)
+        super::read_config(name, text, GridConfig::check)
     }
 
     /// Checks every value's range.
