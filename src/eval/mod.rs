@@ -222,7 +222,7 @@ fn columns(
                         t + 1
                     ),
                 )
-                .with_help("check for the square root of a negative number or 0/0 on this row"));
+                .with_help("check for the square root of a negative number, 0/0 or inf - inf (an overflow) on this row"));
             }
             b.push(holds);
             r.push(rho.clamp(-settings.rho_max, settings.rho_max));

@@ -1,7 +1,5 @@
 //! Predicate expressions after name resolution: vars by id, constants folded to numbers.
 
-use std::fmt::Write;
-
 use super::formula::VarId;
 pub use crate::syntax::{ArithOp, CmpOp};
 
@@ -156,7 +154,14 @@ impl Expr {
         }
         match self {
             Expr::Num(v) => {
-                let _ = write!(out, "{v}");
+                // `1e300`, not three hundred digits: the shortest text that reads back
+                let plain = format!("{v}");
+                let exponent = format!("{v:e}");
+                out.push_str(if plain.len() > 16 && exponent.len() < plain.len() {
+                    &exponent
+                } else {
+                    &plain
+                });
             }
             Expr::Var(id) => out.push_str(&var(*id)),
             Expr::Neg(e) => {
