@@ -102,7 +102,10 @@ fn render(
     let fail =
         |e: String| Error::new(ErrorKind::Io, format!("cannot draw `{}`: {e}", path.display()));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("plot.png");
-    let tmp = path.with_file_name(format!(".{name}.tmp.png"));
+    // one temporary name per process: concurrent writers of one plot never share it
+    let tmp = path.with_file_name(format!(".{name}.tmp{}.png", std::process::id()));
+    // the backend reports a file it cannot create as a debug dump: say it plainly first
+    std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
     {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;

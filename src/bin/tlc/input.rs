@@ -117,11 +117,10 @@ pub fn files(command: &Command) -> (Vec<PathBuf>, Vec<PathBuf>) {
             }
             (inputs, outputs)
         }
-        Command::Check(_)
-        | Command::Stats(_)
-        | Command::Equiv(_)
-        | Command::Eval(_)
-        | Command::Demo(_) => (Vec::new(), Vec::new()),
+        Command::Check(_) | Command::Stats(_) | Command::Equiv(_) | Command::Eval(_) => {
+            (Vec::new(), Vec::new())
+        }
+        Command::Demo(a) => (Vec::new(), vec![PathBuf::from(&a.out)]),
     }
 }
 
@@ -149,8 +148,13 @@ const PPO_RUN_FILES: [&str; 8] = [
 /// Refuses, before anything is read, a command that would write over one of its own inputs:
 /// an output that is an input, by name or through a symbolic or hard link (same device and
 /// inode). Only regular files and directories count as inputs (`/dev/stdin` is no file to lose).
+/// An empty path is refused too (`--out ''` would write into the working directory).
 pub fn refuse_overwrite(command: &Command) -> Result<()> {
     let (inputs, outputs) = files(command);
+    if inputs.iter().chain(&outputs).any(|p| p.as_os_str().is_empty()) {
+        return Err(Error::new(ErrorKind::Usage, "a file or directory argument is empty")
+            .with_help("give a path (or `-` for standard input or output)"));
+    }
     for output in &outputs {
         for input in &inputs {
             if same_file(input, output) {
@@ -190,5 +194,25 @@ fn same_file(a: &Path, b: &Path) -> bool {
     {
         let _ = mb;
         matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
+    }
+}
+
+/// Creates the run directory `dir` and holds it for this process, so that two runs never write
+/// one directory at once (their files would mix): a second `tlc` that asks for it is refused.
+/// The lock (`flock` on the directory) ends with the process, even when it is killed.
+pub fn lock_dir(dir: &Path) -> Result<std::fs::File> {
+    let io = |e: std::io::Error| {
+        Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", dir.display()))
+    };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let handle = std::fs::File::open(dir).map_err(io)?;
+    match handle.try_lock() {
+        Ok(()) => Ok(handle),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::new(
+            ErrorKind::Usage,
+            format!("`{}` is being written by another tlc process", dir.display()),
+        )
+        .with_help("wait for it to finish, or choose another directory")),
+        Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
     }
 }

@@ -43,6 +43,7 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         ),
     ];
     let dir = Path::new(&args.out);
+    let _lock = crate::input::lock_dir(dir)?;
     print_line(
         out,
         &format!(

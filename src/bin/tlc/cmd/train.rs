@@ -8,7 +8,7 @@ use tlc::runtime::train::{train_grid, GridConfig};
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::{AlgoArg, EnvArg, EvalArgs, SpecArgs, TrainArgs};
-use crate::input::{artifact, read_source};
+use crate::input::{artifact, lock_dir, read_source};
 use crate::{print_line, Outcome};
 
 pub fn run(args: &TrainArgs) -> Result<Outcome> {
@@ -43,6 +43,7 @@ fn grid(args: &TrainArgs) -> Result<Outcome> {
     let fsa = args.fsa.as_deref().expect("clap requires --fsa without --resume");
     let art = artifact(fsa, &SpecArgs { set: Vec::new() }, args.bound.max_states)?;
     let task = art.select_task(args.task.as_deref())?;
+    let _lock = lock_dir(Path::new(&args.out))?;
     let bar = progress_bar(config.q.updates, "updates");
     let trace = args.trace_rewards.as_deref().map(Path::new);
     let summary = train_grid(&art, task.index(), &config, Path::new(&args.out), trace, |row| {
@@ -107,6 +108,8 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
         let root = art.select_task(args.task.as_deref())?.index();
         (config, art, root)
     };
+    // held before the checkpoint is read: a resume never races the run it continues
+    let _lock = lock_dir(out)?;
     let bar = progress_bar(config.iterations as u64, "iterations");
     // the running success rate: over the last 10 iterations
     let mut recent = std::collections::VecDeque::new();
