@@ -878,6 +878,12 @@ fn kill_9_in_the_middle_of_train_then_resume() {
     let at = checkpoint["iteration"].as_u64().unwrap() as usize;
     assert!(at + 1 >= rows && at <= rows, "checkpoint at {at}, {rows} rows of metrics");
     assert!(!cut.join("summary.json").exists());
+    // a damaged checkpoint is refused by its path, and the run is left as it was
+    let saved = std::fs::read(cut.join("checkpoint.json")).unwrap();
+    std::fs::write(cut.join("checkpoint.json"), &saved[..saved.len() / 2]).unwrap();
+    let r = tlc(&train(&cut, true).iter().map(String::as_str).collect::<Vec<_>>());
+    refused(&r, &format!("{}: not a checkpoint", s(&cut.join("checkpoint.json"))));
+    std::fs::write(cut.join("checkpoint.json"), &saved).unwrap();
     // --resume finishes it, byte for byte the uninterrupted run
     let args = train(&cut, true);
     worked(&tlc(&args.iter().map(String::as_str).collect::<Vec<_>>()));

@@ -1212,6 +1212,11 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
     Error::new(ErrorKind::Io, format!("cannot write `{}`: {e}", path.display()))
 }
 
+/// `dir/name` as messages show it.
+fn shown(dir: &Path, name: &str) -> String {
+    dir.join(name).display().to_string()
+}
+
 fn read(dir: &Path, name: &str) -> Result<String> {
     let path = dir.join(name);
     std::fs::read_to_string(&path).map_err(|e| {
@@ -1242,7 +1247,7 @@ pub fn train_particle(
     std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
     let checkpoint = out.join("checkpoint.json");
     if resume && checkpoint.exists() {
-        let saved = PpoConfig::from_toml("config.toml", &read(out, "config.toml")?)?;
+        let saved = PpoConfig::from_toml(&shown(out, "config.toml"), &read(out, "config.toml")?)?;
         if !saved.same_run(config) {
             return Err(Error::new(
                 ErrorKind::Usage,
@@ -1250,7 +1255,7 @@ pub fn train_particle(
             )
             .with_help("only `iterations` (and `threads`) may change on resume; run without --config to reuse the saved one"));
         }
-        trainer.restore("checkpoint.json", &read(out, "checkpoint.json")?)?;
+        trainer.restore(&shown(out, "checkpoint.json"), &read(out, "checkpoint.json")?)?;
         if trainer.iterations_done() > config.iterations {
             return Err(Error::new(
                 ErrorKind::Usage,
@@ -1285,7 +1290,7 @@ pub fn train_particle(
 
 /// Loads a run directory: its config, artifact and task index.
 pub fn load_run(dir: &Path) -> Result<(PpoConfig, Artifact, usize)> {
-    let config = PpoConfig::from_toml("config.toml", &read(dir, "config.toml")?)?;
+    let config = PpoConfig::from_toml(&shown(dir, "config.toml"), &read(dir, "config.toml")?)?;
     let fsa = read(dir, "fsa.json")?;
     let artifact =
         Artifact::from_json(&Source::new(dir.join("fsa.json").display().to_string(), fsa))?;
@@ -1312,7 +1317,7 @@ pub fn resume_particle(
 pub fn open_run(dir: &Path) -> Result<PpoTrainer> {
     let (config, artifact, root) = load_run(dir)?;
     let mut trainer = PpoTrainer::new(&config, &artifact, root)?;
-    trainer.restore("checkpoint.json", &read(dir, "checkpoint.json")?)?;
+    trainer.restore(&shown(dir, "checkpoint.json"), &read(dir, "checkpoint.json")?)?;
     Ok(trainer)
 }
 
