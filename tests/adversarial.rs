@@ -986,3 +986,52 @@ fn command_line_arguments() {
     worked(&tlc(&args.iter().map(String::as_str).collect::<Vec<_>>()));
     assert!(!dir.join("r").exists() && !Path::new(ROOT).join("r").exists());
 }
+
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let dir = scratch("deep");
+    let i = inputs(&dir);
+    let deep = |open: &str, inner: &str, close: &str| {
+        format!("{}{inner}{}", open.repeat(100_000), close.repeat(100_000))
+    };
+    let file = dir.join("deep.json");
+    for text in [
+        deep("[", "", "]"),
+        deep("{\"a\":", "1", "}"),
+        format!("{{\"format\": {}}}", deep("[", "", "]")),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let r = tlc(&["stats", s(&file)]);
+        refused(&r, "deep.json");
+        refused(&tlc(&["import", s(&file)]), "deep.json");
+    }
+    let toml = dir.join("deep.toml");
+    for text in [
+        format!("x = {}", deep("[", "", "]")),
+        format!("x = {}", deep("{a=", "1", "}")),
+        format!("[{}b]", "a.".repeat(100_000)),
+    ] {
+        std::fs::write(&toml, text).unwrap();
+        let r = tlc(&[
+            "train",
+            "--env",
+            "grid",
+            "--fsa",
+            s(&i.artifact),
+            "--config",
+            s(&toml),
+            "--out",
+            s(&dir.join("r")),
+        ]);
+        refused(&r, "deep.toml:1:");
+    }
+    let spec = dir.join("deep.tl");
+    std::fs::write(&spec, format!("var x;\ntask main = {};\n", deep("F (", "x < 1", ")"))).unwrap();
+    refused(&tlc(&["compile", s(&spec)]), "deep.tl:2:");
+    std::fs::write(
+        &spec,
+        format!("var x;\npred p = {} < 1;\ntask main = F p;\n", deep("abs(", "x", ")")),
+    )
+    .unwrap();
+    refused(&tlc(&["compile", s(&spec)]), "deep.tl:2:");
+}
