@@ -88,7 +88,8 @@ pub struct Error {
 impl Error {
     /// An error without a location.
     pub fn new(kind: ErrorKind, message: impl Into<String>) -> Error {
-        Error { kind, message: message.into(), labels: Vec::new(), help: None, source: None }
+        let message = shorten(message.into());
+        Error { kind, message, labels: Vec::new(), help: None, source: None }
     }
 
     /// An error at `span` of `source`, the label saying `label`.
@@ -249,6 +250,35 @@ impl std::error::Error for Error {}
 
 /// Results of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A message with every quoted fragment of more than 80 characters (a 10 MB token, say) cut
+/// to its first 60 and `…`, so that the message stays one readable line.
+fn shorten(message: String) -> String {
+    if message.len() <= 200 {
+        return message;
+    }
+    let mut out = String::with_capacity(256);
+    let mut rest = message.as_str();
+    while let Some(open) = rest.find('`') {
+        out.push_str(&rest[..=open]);
+        let after = &rest[open + 1..];
+        let Some(close) = after.find('`') else {
+            rest = after;
+            break;
+        };
+        let inner = &after[..close];
+        if inner.chars().nth(80).is_some() {
+            out.extend(inner.chars().take(60));
+            out.push('…');
+        } else {
+            out.push_str(inner);
+        }
+        out.push('`');
+        rest = &after[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
 
 #[cfg(test)]
 mod tests {

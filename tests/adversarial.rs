@@ -1035,3 +1035,52 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
     .unwrap();
     refused(&tlc(&["compile", s(&spec)]), "deep.tl:2:");
 }
+
+/// Found by `tools/adversarial/huge.sh`, kept small here.
+#[test]
+fn long_tokens_wide_headers_and_huge_networks() {
+    let dir = scratch("long");
+    let i = inputs(&dir);
+    // a 200 kB token is quoted by its first characters, not whole
+    let long = "z".repeat(200_000);
+    let spec = dir.join("long.tl");
+    std::fs::write(&spec, format!("{}\n{long}\n", std::fs::read_to_string(&i.spec).unwrap()))
+        .unwrap();
+    let r = tlc(&["compile", s(&spec)]);
+    refused(&r, "long.tl:");
+    assert!(r.stderr.len() < 2000, "{} bytes of message", r.stderr.len());
+    let csv = dir.join("long.csv");
+    std::fs::write(&csv, format!("x,y\n1,{}\n", "7".repeat(200_000))).unwrap();
+    let r = tlc(&["check", s(&i.spec), s(&csv)]);
+    refused(&r, "long.csv:2:3");
+    assert!(r.stderr.len() < 2000, "{} bytes of message", r.stderr.len());
+    // a header of 10^5 columns is read in linear time (it was quadratic: 10^6 took minutes)
+    let n = 100_000;
+    let header: String = (0..n).map(|k| format!(",c{k}")).collect();
+    std::fs::write(&csv, format!("x,y{header}\n1,7{}\n", ",0".repeat(n))).unwrap();
+    let start = Instant::now();
+    clean(&tlc(&["check", s(&i.spec), s(&csv)]));
+    assert!(start.elapsed() < Duration::from_secs(30), "{:?}", start.elapsed());
+    // networks too large for memory are refused by name (10^6 layers took gigabytes)
+    let art = dir.join("particle.json");
+    worked(&tlc(&["compile", &format!("{ROOT}/fixtures/specs/particle.tl"), "-o", s(&art)]));
+    let toml = dir.join("net.toml");
+    for hidden in [vec![8; 65], vec![4096; 4], vec![8; 100_000]] {
+        let list = hidden.iter().map(|w| w.to_string()).collect::<Vec<_>>().join(", ");
+        std::fs::write(&toml, format!("iterations = 1\npolicy_hidden = [{list}]\n")).unwrap();
+        let r = tlc(&[
+            "train",
+            "--env",
+            "particle",
+            "--fsa",
+            s(&art),
+            "--config",
+            s(&toml),
+            "--out",
+            s(&dir.join("r")),
+        ]);
+        refused(&r, "policy_hidden: at most 64 layers");
+        assert!(r.stderr.contains("net.toml:2:"), "{}", r.stderr);
+    }
+    assert!(!dir.join("r").exists());
+}

@@ -52,6 +52,8 @@ impl Trace {
             .with_help("write a header row of var names, then one row of numbers per step"));
         };
         let mut columns: Vec<String> = Vec::new();
+        // a set beside the list: a header of 10^6 columns is checked in linear time
+        let mut seen = std::collections::HashSet::new();
         for (at, field) in fields(header_at, header) {
             let name = field.trim();
             let span = Span::new(at, at + field.len());
@@ -66,7 +68,7 @@ impl Trace {
                 )
                 .with_help("add a header row of var names, e.g. `x,y`"));
             }
-            if columns.iter().any(|c| c == name) {
+            if !seen.insert(name) {
                 return Err(err(
                     span,
                     format!("column `{name}` appears twice in the header"),

@@ -208,6 +208,10 @@ impl Default for PpoConfig {
     }
 }
 
+/// The largest networks a config may ask for (the paper's have 3 layers, 8·10⁴ weights).
+const MAX_HIDDEN_LAYERS: usize = 64;
+const MAX_HIDDEN_WEIGHTS: usize = 50_000_000;
+
 impl PpoConfig {
     /// Reads a TOML config; errors say which field is wrong.
     pub fn from_toml(name: &str, text: &str) -> Result<PpoConfig> {
@@ -274,6 +278,16 @@ impl PpoConfig {
         {
             if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
                 return bad(f, "must list at least one width, each in 1..=4096");
+            }
+            // bounded memory: a network, its gradient and Adam's moments are 4 copies
+            let weights: usize = h.windows(2).map(|p| p[0] * p[1]).sum();
+            if h.len() > MAX_HIDDEN_LAYERS || weights > MAX_HIDDEN_WEIGHTS {
+                return bad(
+                    f,
+                    &format!(
+                        "at most {MAX_HIDDEN_LAYERS} layers and {MAX_HIDDEN_WEIGHTS} weights between them"
+                    ),
+                );
             }
         }
         if !(self.log_std_init.is_finite() && self.log_std_init.abs() <= 20.0) {
