@@ -22,6 +22,7 @@ repo=$(cd "$OLDPWD" && pwd)
 mb10=10000000
 # --- inputs -------------------------------------------------------------------------------
 cp "$repo/fixtures/specs/grid.tl" grid.tl
+cp "$repo/fixtures/specs/grid_flat.tl" grid_flat.tl
 "$tlc" compile grid.tl -o grid.json
 "$tlc" lomap grid.json --task phi2 -o phi2.lomap.json
 printf '[q]\nupdates = 2000\nlog_every = 1000\n' > tiny.toml
@@ -70,6 +71,7 @@ rows=()
 measure() {
   local label=$1; shift
   local code
+  rm -f time.txt
   set +e
   /usr/bin/time -v -o time.txt timeout "$timeout_s" "$tlc" "$@" > stdout.txt 2> stderr.txt
   code=$?
@@ -87,7 +89,12 @@ measure() {
 measure "spec: 10 MB comment line (compile)" compile comment.tl -o out.json
 measure "spec: 10 MB identifier line (compile)" compile ident.tl -o out.json
 measure "spec: sum of 2.5·10⁶ terms, 10 MB (compile)" compile sum.tl -o out.json
-measure "CSV: 10⁷ rows, $(du -h rows.csv | cut -f1) (check)" check grid.tl rows.csv
+measure "CSV: 10⁷ rows, $(du -h rows.csv | cut -f1), flat task (check)" check grid_flat.tl rows.csv
+measure "CSV: 10⁷ rows, hierarchical task (check)" check grid.tl rows.csv
+head -n 10001 rows.csv > rows4.csv
+head -n 20001 rows.csv > rows4x2.csv
+measure "CSV: 10⁴ rows, hierarchical task (check)" check grid.tl rows4.csv
+measure "CSV: 2·10⁴ rows, hierarchical task (check)" check grid.tl rows4x2.csv
 measure "CSV: a 10 MB number (check)" check grid.tl wide.csv
 measure "CSV: 10⁶ columns, 8 MB header (check)" check grid.tl header.csv
 measure "artifact: one line, minified (stats)" stats one-line.json
@@ -99,7 +106,7 @@ measure "HOA: a 10 MB comment (import)" import comment.hoa -o out.json
 measure "Lomap: a 10 MB name on one line (import)" import long.lomap.json -o out.json
 measure "TOML: a 10 MB comment line (train grid)" train --env grid --fsa grid.json --config comment.toml --out run
 measure "TOML: a 10⁶-entry array (train particle)" train --env particle --fsa particle.tl --config array.toml --out run-ppo
-measure "CLI: a 120 KB formula argument (compile -e)" compile -e "$(awk 'BEGIN { printf "F a"; for (i = 0; i < 30000; i++) printf " | F a" }')" -o out.json
+measure "CLI: a 120 KB formula argument (compile -e)" compile -e "$(awk 'BEGIN { printf "F a"; for (i = 0; i < 20000; i++) printf " | F a" }')" -o out.json
 
 echo
 echo "| input | exit | first line of the message | peak RSS | wall |"
