@@ -199,7 +199,8 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Creates the run directory `dir` and holds it for this process, so that two runs never write
 /// one directory at once (their files would mix): a second `tlc` that asks for it is refused.
-/// The lock (`flock` on the directory) ends with the process, even when it is killed.
+/// The lock (`flock` on the directory) ends with the process, even when it is killed; on a file
+/// system without locks the run goes ahead unguarded.
 pub fn lock_dir(dir: &Path) -> Result<std::fs::File> {
     let io = |e: std::io::Error| {
         Error::new(ErrorKind::Io, format!("cannot write to `{}`: {e}", dir.display()))
@@ -213,6 +214,7 @@ pub fn lock_dir(dir: &Path) -> Result<std::fs::File> {
             format!("`{}` is being written by another tlc process", dir.display()),
         )
         .with_help("wait for it to finish, or choose another directory")),
-        Err(std::fs::TryLockError::Error(e)) => Err(io(e)),
+        // a file system without locks: run unguarded rather than not at all
+        Err(std::fs::TryLockError::Error(_)) => Ok(handle),
     }
 }
