@@ -1084,3 +1084,19 @@ fn long_tokens_wide_headers_and_huge_networks() {
     }
     assert!(!dir.join("r").exists());
 }
+
+/// SPEC 14: robustness of hierarchical specs in time linear in the trajectory. `check` of the
+/// hierarchical grid task evaluates each child on every prefix (src/eval, `prefix_column`):
+/// 10⁴ rows take 10 s and 2·10⁴ rows 43 s in release, where the flat task reads 10⁷ rows in 29 s.
+#[test]
+#[ignore = "defect left: hierarchical robustness is quadratic in the trajectory (issue 13 report)"]
+fn hierarchical_check_is_linear_in_the_trajectory() {
+    let dir = scratch("linear");
+    let i = inputs(&dir);
+    let csv = dir.join("long.csv");
+    let rows: String = (0..20_000).map(|k| format!("{},{}\n", k % 9, (k / 9) % 9)).collect();
+    std::fs::write(&csv, format!("x,y\n{rows}")).unwrap();
+    let start = Instant::now();
+    worked(&tlc(&["check", s(&i.spec), s(&csv)]));
+    assert!(start.elapsed() < Duration::from_secs(5), "{:?} for 2·10^4 rows", start.elapsed());
+}
