@@ -108,6 +108,8 @@ fn render(
         let mut png = tmp.as_os_str().to_owned();
         png.push(".png");
         let png = std::path::PathBuf::from(png);
+        // the backend reports a file it cannot create as a debug dump: say it plainly first
+        std::fs::File::create(&png)?;
         let result = (|| {
             let root = BitMapBackend::new(&png, size).into_drawing_area();
             root.fill(&WHITE).map_err(|e| e.to_string())?;

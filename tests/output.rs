@@ -73,12 +73,18 @@ fn runs_and_other_files_are_not_replaced_without_force() {
     let d = scratch("force");
     let run = grid_run(&d);
     let metrics = std::fs::read(run.join("metrics.csv")).expect("metrics");
-    // plot -o onto a run's metrics.csv
+    // plot -o onto a run's metrics.csv: it is also the plot's input, so that refusal comes first
     let o = tlc(&["plot", s(&run), "-o", s(&run.join("metrics.csv"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(run.join("metrics.csv")).unwrap(), metrics);
+    // plot -o onto another file that is not a PNG
+    let text = d.join("table.csv");
+    std::fs::write(&text, "a,b\n").unwrap();
+    let o = tlc(&["plot", s(&run), "-o", s(&text)]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("exists and is not a PNG") && err.contains("--force"), "{err}");
-    assert_eq!(std::fs::read(run.join("metrics.csv")).unwrap(), metrics);
+    assert_eq!(std::fs::read(&text).unwrap(), b"a,b\n");
     // a PNG is replaced, and with --force anything
     ok(&tlc(&["plot", s(&run), "-o", s(&run.join("learning_curve.png"))]));
     let other = d.join("notes.txt");

@@ -208,14 +208,14 @@ impl Default for PpoConfig {
     }
 }
 
+/// The largest networks a config may ask for (the paper's have 3 layers, 8·10⁴ weights).
+const MAX_HIDDEN_LAYERS: usize = 64;
+const MAX_HIDDEN_WEIGHTS: usize = 50_000_000;
+
 impl PpoConfig {
     /// Reads a TOML config; errors say which field is wrong.
     pub fn from_toml(name: &str, text: &str) -> Result<PpoConfig> {
-        let config: PpoConfig = toml::from_str(text).map_err(|e| {
-            Error::new(ErrorKind::Usage, format!("{name}: {}", e.to_string().trim_end()))
-        })?;
-        config.check()?;
-        Ok(config)
+        super::read_config(name, text, PpoConfig::check)
     }
 
     /// The config as TOML (what `config.toml` holds).
@@ -278,6 +278,16 @@ impl PpoConfig {
         {
             if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
                 return bad(f, "must list at least one width, each in 1..=4096");
+            }
+            // bounded memory: a network, its gradient and Adam's moments are 4 copies
+            let weights: usize = h.windows(2).map(|p| p[0] * p[1]).sum();
+            if h.len() > MAX_HIDDEN_LAYERS || weights > MAX_HIDDEN_WEIGHTS {
+                return bad(
+                    f,
+                    &format!(
+                        "at most {MAX_HIDDEN_LAYERS} layers and {MAX_HIDDEN_WEIGHTS} weights between them"
+                    ),
+                );
             }
         }
         if !(self.log_std_init.is_finite() && self.log_std_init.abs() <= 20.0) {
@@ -1216,6 +1226,11 @@ fn io_error(path: &Path, e: std::io::Error) -> Error {
     Error::new(ErrorKind::Io, format!("cannot write `{}`: {e}", path.display()))
 }
 
+/// `dir/name` as messages show it.
+fn shown(dir: &Path, name: &str) -> String {
+    dir.join(name).display().to_string()
+}
+
 fn read(dir: &Path, name: &str) -> Result<String> {
     let path = dir.join(name);
     std::fs::read_to_string(&path).map_err(|e| {
@@ -1246,7 +1261,7 @@ pub fn train_particle(
     std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
     let checkpoint = out.join("checkpoint.json");
     if resume && checkpoint.exists() {
-        let saved = PpoConfig::from_toml("config.toml", &read(out, "config.toml")?)?;
+        let saved = PpoConfig::from_toml(&shown(out, "config.toml"), &read(out, "config.toml")?)?;
         if !saved.same_run(config) {
             return Err(Error::new(
                 ErrorKind::Usage,
@@ -1254,7 +1269,7 @@ pub fn train_particle(
             )
             .with_help("only `iterations` (and `threads`) may change on resume; run without --config to reuse the saved one"));
         }
-        trainer.restore("checkpoint.json", &read(out, "checkpoint.json")?)?;
+        trainer.restore(&shown(out, "checkpoint.json"), &read(out, "checkpoint.json")?)?;
         if trainer.iterations_done() > config.iterations {
             return Err(Error::new(
                 ErrorKind::Usage,
@@ -1289,7 +1304,7 @@ pub fn train_particle(
 
 /// Loads a run directory: its config, artifact and task index.
 pub fn load_run(dir: &Path) -> Result<(PpoConfig, Artifact, usize)> {
-    let config = PpoConfig::from_toml("config.toml", &read(dir, "config.toml")?)?;
+    let config = PpoConfig::from_toml(&shown(dir, "config.toml"), &read(dir, "config.toml")?)?;
     let fsa = read(dir, "fsa.json")?;
     let artifact =
         Artifact::from_json(&Source::new(dir.join("fsa.json").display().to_string(), fsa))?;
@@ -1316,7 +1331,7 @@ pub fn resume_particle(
 pub fn open_run(dir: &Path) -> Result<PpoTrainer> {
     let (config, artifact, root) = load_run(dir)?;
     let mut trainer = PpoTrainer::new(&config, &artifact, root)?;
-    trainer.restore("checkpoint.json", &read(dir, "checkpoint.json")?)?;
+    trainer.restore(&shown(dir, "checkpoint.json"), &read(dir, "checkpoint.json")?)?;
     Ok(trainer)
 }
 
