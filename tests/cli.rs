@@ -534,3 +534,37 @@ fn no_command_writes_over_its_own_input() {
     );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }
+
+#[test]
+fn a_long_compile_is_stopped_by_its_timeout_and_writes_nothing() {
+    // F p1 & … & F p18 has 2^18 states: far more than a second's work
+    let formula = (1..=18).map(|i| format!("F p{i}")).collect::<Vec<_>>().join(" & ");
+    let dir = std::env::temp_dir().join(format!("tlc-cli-timeout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("fsa.json");
+    let start = std::time::Instant::now();
+    let o = tlc(
+        &[
+            "compile",
+            "-e",
+            &formula,
+            "-o",
+            out.to_str().unwrap(),
+            "--timeout",
+            "1",
+            "--max-states",
+            "1000000",
+        ],
+        None,
+    );
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--timeout 1 s") && err.contains("raise the bound"), "{err}");
+    assert!(!out.exists(), "no output file");
+    assert!(std::fs::read_dir(&dir).unwrap().next().is_none(), "no temporary file either");
+    // the bound is checked as the construction goes, not only at its end
+    assert!(start.elapsed() < std::time::Duration::from_secs(60));
+    let o = tlc(&["compile", "-e", "F a", "-o", "-", "--timeout", "0"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("positive number of seconds"));
+}

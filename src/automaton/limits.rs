@@ -50,18 +50,25 @@ impl Limits {
         self.max_states
     }
 
-    /// Fails once `states` passes the bound.
+    /// Called for each state added: fails once `states` passes the bound, or past the
+    /// deadline.
     pub fn check_states(&self, states: usize) -> Result<()> {
         if states > self.max_states {
             return Err(too_many_states(self.max_states));
         }
-        Ok(())
+        self.tick(states, None)
     }
 
     /// Called once per state processed, with the states built and those still queued: fails
     /// past the bound or the deadline, and shows progress.
     pub fn check(&self, states: usize, queued: usize) -> Result<()> {
-        self.check_states(states)?;
+        if states > self.max_states {
+            return Err(too_many_states(self.max_states));
+        }
+        self.tick(states, Some(queued))
+    }
+
+    fn tick(&self, states: usize, queued: Option<usize>) -> Result<()> {
         let calls = self.calls.get().wrapping_add(1);
         self.calls.set(calls);
         if !calls.is_multiple_of(CLOCK_EVERY) {
@@ -75,8 +82,9 @@ impl Limits {
                 return Err(Error::new(
                     ErrorKind::TooLarge,
                     format!(
-                        "the construction did not finish within --timeout {} s ({states} states built, {queued} queued)",
-                        timeout.as_secs_f64()
+                        "the construction did not finish within --timeout {} s ({states} states built{})",
+                        timeout.as_secs_f64(),
+                        queued.map(|q| format!(", {q} queued")).unwrap_or_default()
                     ),
                 )
                 .with_help("raise the bound with --timeout SECONDS, or split the task into smaller tasks"));
@@ -86,7 +94,8 @@ impl Limits {
             None => now.duration_since(self.started) >= Duration::from_secs(1),
             Some(last) => now.duration_since(last) >= Duration::from_millis(250),
         };
-        if process.progress && due {
+        if process.progress && due && queued.is_some() {
+            let queued = queued.unwrap_or_default();
             let mut err = std::io::stderr().lock();
             let _ = write!(
                 err,

@@ -12,6 +12,12 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+
+    /// Fail, rather than let an automaton construction (compile, --flat, import, equiv) run
+    /// longer than this many seconds; a construction that runs longer than a second shows its
+    /// progress on standard error when that is a terminal.
+    #[arg(long, global = true, value_name = "SECONDS")]
+    pub timeout: Option<f64>,
 }
 
 /// The subcommands.

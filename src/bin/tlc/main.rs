@@ -31,6 +31,17 @@ pub fn print_line(out: &mut impl Write, line: &str) -> tlc::Result<()> {
 
 fn run(cli: Cli) -> tlc::Result<Outcome> {
     input::refuse_overwrite(&cli.command)?;
+    let timeout = match cli.timeout {
+        Some(t) if t.is_finite() && t > 0.0 => Some(std::time::Duration::from_secs_f64(t)),
+        Some(t) => {
+            return Err(tlc::Error::new(
+                tlc::ErrorKind::Usage,
+                format!("--timeout must be a positive number of seconds, got {t}"),
+            ))
+        }
+        None => None,
+    };
+    tlc::automaton::set_deadline(timeout, std::io::IsTerminal::is_terminal(&std::io::stderr()));
     let mut out = std::io::stdout().lock();
     match &cli.command {
         Command::Check(args) => cmd::check::run(args, &mut out),
