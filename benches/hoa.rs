@@ -1,6 +1,9 @@
 //! HOA parse throughput (MB/s) on a large generated automaton: 2000 states over 8 atomic
 //! propositions, 8 edges per state with explicit labels and marks, about 1 MB of text, the
-//! shape Spot writes. Parsing only, and parsing plus conversion to a DFA.
+//! shape Spot writes. Parsing only, and parsing plus conversion to a DFA. Then the import of a
+//! chain of 10^4 and 10^5 states (parse, determinise, minimise with Hopcroft's refinement:
+//! n log n), as `tlc import` does it: one chain whose states all differ, and one that
+//! minimises to 2 states.
 //!
 //! Run: `cargo bench --bench hoa`.
 
@@ -59,5 +62,39 @@ fn hoa(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, hoa);
+/// A chain of `states` states over one AP, the last accepting (`all_but_first`: every state
+/// but the first accepting, so that the chain minimises to 2 states).
+fn chain(states: usize, all_but_first: bool) -> String {
+    let mut out = format!("HOA: v1\nStates: {states}\nStart: 0\nAP: 1 \"a\"\n");
+    out.push_str("acc-name: Buchi\nAcceptance: 1 Inf(0)\n--BODY--\n");
+    for q in 0..states {
+        let accepting = if all_but_first { q > 0 } else { q == states - 1 };
+        writeln!(out, "State: {q}{}", if accepting { " {0}" } else { "" }).unwrap();
+        let next = (q + 1).min(states - 1);
+        writeln!(out, "[0] {next}\n[!0] {next}").unwrap();
+    }
+    out.push_str("--END--\n");
+    out
+}
+
+fn import(c: &mut Criterion) {
+    let mut group = c.benchmark_group("import chain");
+    group.sample_size(10);
+    for states in [10_000, 100_000] {
+        for (all_but_first, what) in [(false, "distinct"), (true, "minimises to 2")] {
+            let text = chain(states, all_but_first);
+            let source = Source::new("chain.hoa", text.as_str());
+            group.bench_function(format!("{states} states, {what}"), |b| {
+                b.iter(|| {
+                    let aut = parse_hoa(&source).unwrap().remove(0);
+                    let dfa = to_dfa(&aut, Reading::Finite, 1_000_000).unwrap();
+                    tlc::automaton::Automaton::new(&dfa)
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, hoa, import);
 criterion_main!(benches);
