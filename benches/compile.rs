@@ -70,5 +70,32 @@ fn corpus(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_specs, corpus);
+/// The reference families of SPEC 14, one size each (`tools/scale` prints every size beside
+/// the peers).
+fn families(c: &mut Criterion) {
+    let conj_f = |n: usize| (1..=n).map(|i| format!("F p{i}")).collect::<Vec<_>>().join(" & ");
+    let sequence =
+        |n: usize| (1..n).rev().fold(format!("F p{n}"), |f, i| format!("F (p{i} & {f})"));
+    let until_chain = |n: usize| (1..n).rev().fold(format!("p{n}"), |f, i| format!("p{i} U ({f})"));
+    let pairs =
+        |n: usize| (1..=n).map(|i| format!("(F a{i} & F b{i})")).collect::<Vec<_>>().join(" | ");
+    let mut group = c.benchmark_group("families");
+    group.sample_size(10);
+    for (name, formula) in [
+        ("conj-F 8", conj_f(8)),
+        ("sequence 64", sequence(64)),
+        ("until-chain 64", until_chain(64)),
+        ("pairs 5", pairs(5)),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let spec = tlc::load_formula(&Source::new("<formula>", formula.as_str())).unwrap();
+                compile_task(&spec, spec.root().unwrap(), DEFAULT_MAX_STATES).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paper_specs, corpus, families);
 criterion_main!(benches);

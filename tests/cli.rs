@@ -568,3 +568,27 @@ fn a_long_compile_is_stopped_by_its_timeout_and_writes_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("positive number of seconds"));
 }
+
+#[test]
+fn a_hierarchy_is_equivalent_to_its_flat_composition() {
+    // issue 14, row 5: equiv reads a hierarchy's children as what they are, not free inputs
+    let dir = std::env::temp_dir().join(format!("tlc-cli-hier-equiv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (h, f) = (dir.join("gh.json"), dir.join("gf.json"));
+    for (out, flat) in [(&h, false), (&f, true)] {
+        let mut args = vec!["compile", "fixtures/specs/grid.tl", "-o", out.to_str().unwrap()];
+        if flat {
+            args.push("--flat");
+        }
+        let o = tlc(&args, None);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    }
+    let o = tlc(&["equiv", f.to_str().unwrap(), h.to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), text(&o.stderr));
+    assert!(text(&o.stdout).starts_with("equivalent"), "{}", text(&o.stdout));
+    // and against the hand-written flat formula of the paper, and a different task
+    let o = tlc(&["equiv", h.to_str().unwrap(), "fixtures/specs/grid_flat.tl"], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), text(&o.stderr));
+    let o = tlc(&["equiv", &format!("{}#phi2", h.to_str().unwrap()), f.to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(1), "{}{}", text(&o.stdout), text(&o.stderr));
+}

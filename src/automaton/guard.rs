@@ -18,7 +18,7 @@ use super::letters::{sub_diagram, Letters};
 
 /// The most prime implicants enumerated for one guard before the cover falls back to
 /// Minato–Morreale's irredundant sum of products.
-pub const MAX_PRIMES: usize = 4096;
+pub const MAX_PRIMES: usize = 256;
 
 /// A conjunction of literals: atom i appears iff bit i of `care` is set, positively iff bit i
 /// of `value` is set too.
