@@ -703,7 +703,8 @@ def main():
     args = ap.parse_args()
 
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    tlc = args.tlc or os.path.join(root, "target", "release", "tlc")
+    target = os.environ.get("CARGO_TARGET_DIR") or os.path.join(root, "target")
+    tlc = args.tlc or os.path.join(target, "release", "tlc")
 
     if args.formula:
         items = []
