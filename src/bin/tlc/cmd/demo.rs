@@ -32,8 +32,8 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         (
             "shortest",
             GridConfig::from_toml("configs/grid-shortest.toml (embedded)", SHORTEST)?,
-            "reward paid at acceptance (with shaping), so shortest paths are optimal; rate 1 is \
-             exact on a deterministic grid",
+            "reward paid only at acceptance, Q started optimistic, so shortest paths are \
+             optimal; rate 1 is exact on a deterministic grid",
         ),
         (
             "paper",
