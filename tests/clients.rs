@@ -64,16 +64,7 @@ fn compiled(label: String, spec: &tlc::logic::Spec, flat: bool) -> Vec<Case> {
 /// `../shared/oracle/spot/corpus/formulas.tsv`, or `None` with a one-line notice when
 /// `../shared` is absent (a failure instead when `TLC_REQUIRE_SHARED=1`).
 fn corpus() -> Option<String> {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if !shared.is_dir() {
-        assert!(
-            std::env::var("TLC_REQUIRE_SHARED").as_deref() != Ok("1"),
-            "TLC_REQUIRE_SHARED=1 but {} is absent",
-            shared.display()
-        );
-        eprintln!("skipped the corpus: {} is absent", shared.display());
-        return None;
-    }
+    let shared = common::shared_dir()?;
     Some(std::fs::read_to_string(shared.join("oracle/spot/corpus/formulas.tsv")).unwrap())
 }
 

@@ -2,7 +2,9 @@
 //! compiles and is equivalent to Spot's own automata; the operators Spot has and tlc's syntax
 //! lacks mean what Spot means. The corpus is read in place from `../shared/oracle/spot/`.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::PathBuf;
 
 use tlc::artifact::Artifact;
 use tlc::automaton::{omega_difference, shortest_difference, Automaton, DEFAULT_MAX_STATES};
@@ -13,17 +15,7 @@ use tlc::syntax::spot::NextReading;
 /// `../shared/oracle/spot`, or `None` with a one-line notice when `../shared` is absent (a
 /// failure instead when `TLC_REQUIRE_SHARED=1`).
 fn oracle() -> Option<PathBuf> {
-    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared");
-    if shared.is_dir() {
-        return Some(shared.join("oracle/spot"));
-    }
-    assert!(
-        std::env::var("TLC_REQUIRE_SHARED").as_deref() != Ok("1"),
-        "TLC_REQUIRE_SHARED=1 but {} is absent",
-        shared.display()
-    );
-    eprintln!("skipped: {} is absent", shared.display());
-    None
+    common::shared_dir().map(|shared| shared.join("oracle/spot"))
 }
 
 fn compile(spec: tlc::logic::Spec) -> (Vec<String>, Automaton) {
