@@ -1,6 +1,6 @@
 //! Robustness and verdict of whole trajectories (`tlc::eval::evaluate`):
 //! - the particle task (hierarchical, `fixtures/specs/particle.tl`) and its flat form on
-//!   trajectories of 150 and 10000 steps;
+//!   trajectories of 150, 10000 and 100000 steps (linear: children are judged in one forward pass);
 //! - `F (x < 1)` on 100000 steps (rtamt, the Python robustness library, takes 293 ms for this
 //!   one on this kind of machine: ../shared/oracle/ltlf2dfa-notes.md).
 //!
@@ -50,7 +50,7 @@ fn particle(c: &mut Criterion) {
     for file in ["particle.tl", "particle_flat.tl"] {
         let spec = spec(file);
         let root = spec.root().unwrap();
-        for steps in [150, 10_000] {
+        for steps in [150, 10_000, 100_000] {
             let trace = particle_trace(steps, 7);
             group.bench_with_input(BenchmarkId::new(file, steps), &trace, |b, trace| {
                 b.iter(|| evaluate(&spec, root, black_box(trace), Settings::default()).unwrap())

@@ -1101,10 +1101,10 @@ fn long_tokens_wide_headers_and_huge_networks() {
 }
 
 /// SPEC 14: robustness of hierarchical specs in time linear in the trajectory. `check` of the
-/// hierarchical grid task evaluates each child on every prefix (src/eval, `prefix_column`):
-/// 10⁴ rows take 10 s and 2·10⁴ rows 43 s in release, where the flat task reads 10⁷ rows in 29 s.
+/// hierarchical grid task needs each child on every prefix; when that was done prefix by prefix
+/// (O(n²)), 10⁴ rows took 10 s and 2·10⁴ rows 43 s in release. One forward pass (src/eval/
+/// prefix.rs) reads 2·10⁴ rows in well under a second, also in debug.
 #[test]
-#[ignore = "issue 10 item 7: hierarchical robustness is still quadratic in the trajectory"]
 fn hierarchical_check_is_linear_in_the_trajectory() {
     let dir = scratch("linear");
     let i = inputs(&dir);

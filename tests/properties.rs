@@ -1,18 +1,20 @@
 //! Property tests on random formulas and trajectories:
 //! - the evaluator agrees exactly with the reference semantics (Boolean and robustness), for
 //!   bare formulas and for hierarchical specs;
+//! - the verdicts on every prefix (one forward pass, what hierarchical tasks read of their
+//!   children) agree with the reference on each prefix cut off, on trajectories up to 12 long;
 //! - the sign property: ρ > 0 implies satisfied, ρ < 0 implies violated;
 //! - printing the normalised formula gives text that parses back to a formula that prints the
 //!   same and has the same verdict and robustness.
 
 use proptest::prelude::*;
-use tlc::eval::{evaluate, reference, Settings, Trace};
+use tlc::eval::{evaluate, prefix_verdicts, reference, Settings, Trace};
 use tlc::span::Source;
 use tlc::syntax::{parse_formula, parse_spec};
 
 mod common;
 
-use common::{formula, formula_over, trace};
+use common::{formula, formula_over, trace, COLUMNS};
 
 fn fast(text: &str, tr: &Trace) -> (bool, f64) {
     let spec = tlc::load_formula(&Source::new("<formula>", text))
@@ -84,5 +86,35 @@ proptest! {
         let slow = reference::verdict(reference::Input::Spec { ast: &ast, task: "main", overrides: &[] }, &tr, 100.0);
         prop_assert_eq!((v.satisfied, v.robustness), (slow.satisfied, slow.robustness), "{}", text);
         prop_assert!(sign_agrees(v.satisfied, v.robustness));
+    }
+}
+
+/// Trajectories of 1 to 12 states over [`COLUMNS`], as rows.
+fn rows() -> impl Strategy<Value = Vec<Vec<f64>>> {
+    let value = (-4i32..=4).prop_map(|v| f64::from(v) / 2.0);
+    (1usize..=12).prop_flat_map(move |n| {
+        proptest::collection::vec(proptest::collection::vec(value.clone(), COLUMNS.len()), n)
+    })
+}
+
+fn columns() -> Vec<String> {
+    COLUMNS.iter().map(|c| c.to_string()).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 600, ..ProptestConfig::default() })]
+
+    #[test]
+    fn prefix_verdicts_agree_with_reference_on_every_prefix(text in formula(), rows in rows()) {
+        let src = Source::new("<formula>", text.as_str());
+        let spec = tlc::load_formula(&src).unwrap();
+        let tr = Trace::new(columns(), &rows);
+        let fast = prefix_verdicts(&spec, spec.root().unwrap(), &tr, Settings::default()).unwrap();
+        let ast = parse_formula(&src).unwrap();
+        for (t, v) in fast.iter().enumerate() {
+            let prefix = Trace::new(columns(), &rows[..=t]);
+            let slow = reference::verdict(reference::Input::Formula(&ast), &prefix, 100.0);
+            prop_assert_eq!((v.satisfied, v.robustness), (slow.satisfied, slow.robustness), "{} at {}", text, t);
+        }
     }
 }

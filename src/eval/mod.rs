@@ -2,11 +2,12 @@
 //!
 //! [`evaluate`] is the evaluator the command line uses. It computes each operator's column over
 //! a window of the trajectory with the backward recurrences that follow from the definitions
-//! (`F`: suffix maximum; `U`: ρ(t) = max(ρψ(t), min(ρφ(t), ρ(t+1))); `T` over a window for every
-//! end point), in O(n) per operator except `T` with a temporal left operand and the children of
-//! hierarchical tasks, which are evaluated on every prefix (O(n²)). [`reference`] computes the
-//! same values straight from the definitions on the syntax tree, and is the oracle the tests
-//! compare this evaluator (and later the automata) against.
+//! (`F`: suffix maximum; `U`: ρ(t) = max(ρψ(t), min(ρφ(t), ρ(t+1)))), in O(n) per operator. A
+//! `T` with a temporal left operand judges that operand on windows, the children of hierarchical
+//! tasks are judged on every prefix, and so is every task in [`prefix_verdicts`]: the `prefix`
+//! module computes a formula's value on every prefix in one forward pass, O(n) too.
+//! [`reference`] computes the same values straight from the definitions on the syntax tree, and
+//! is the oracle the tests compare this evaluator (and later the automata) against.
 //!
 //! Conventions: ρ_max plays the role of ∞. A predicate's robustness is saturated to
 //! [−ρ_max, ρ_max], `true` is ρ_max, `false` is −ρ_max, a max over an empty range is −ρ_max and
@@ -14,6 +15,7 @@
 //! ρ_max (default 100); it makes `true`/`false` the top and bottom of every robustness value, so
 //! that identities such as `true U φ = F φ` hold exactly.
 
+mod prefix;
 pub mod reference;
 mod trace;
 
@@ -21,6 +23,7 @@ pub use trace::Trace;
 
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, Formula, Literal, Node, Spec, TaskId};
+use prefix::prefix_column;
 
 /// Evaluation settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,11 +76,33 @@ pub struct Verdict {
 pub fn evaluate(spec: &Spec, task: TaskId, trace: &Trace, settings: Settings) -> Result<Verdict> {
     let f = &spec.task(task).formula;
     let (bools, robs) = columns(spec, task, trace, settings)?;
-    let hi = trace.len() - 1;
     Ok(Verdict {
-        satisfied: window(&Boolean, &bools, f, 0, hi)[0],
-        robustness: window(&Robustness(settings.rho_max), &robs, f, 0, hi)[0],
+        satisfied: value(&Boolean, &bools, f, trace.len()),
+        robustness: value(&Robustness(settings.rho_max), &robs, f, trace.len()),
     })
+}
+
+/// The value of `f` at 0 on the whole trajectory of `n` steps: by the backward recurrences, or,
+/// when a `T` has a temporal left operand (which the recurrences would judge on every window),
+/// as the last entry of the forward pass.
+fn value<D: Domain>(d: &D, cols: &Columns<D::V>, f: &Formula, n: usize) -> D::V {
+    if has_temporal_window(f) {
+        *prefix_column(d, cols, f, n).last().expect("a trajectory has a step")
+    } else {
+        window(d, cols, f, 0, n - 1)[0]
+    }
+}
+
+/// Whether some `T` in `f` has a temporal left operand.
+fn has_temporal_window(f: &Formula) -> bool {
+    match f.node() {
+        Node::True | Node::False | Node::Exists | Node::Lit(_) => false,
+        Node::And(fs) | Node::Or(fs) => fs.iter().any(has_temporal_window),
+        Node::Next(g) | Node::Eventually(g) => has_temporal_window(g),
+        Node::Until(a, b) => has_temporal_window(a) || has_temporal_window(b),
+        Node::Then(a, b) => !a.is_state_formula() || has_temporal_window(b),
+        Node::Window(..) => true,
+    }
 }
 
 /// The verdict of `task` on every prefix s_0 … s_t of `trace`, for t = 0 … n−1.
@@ -136,6 +161,8 @@ trait Domain {
     fn meet(&self, a: Self::V, b: Self::V) -> Self::V;
     fn join(&self, a: Self::V, b: Self::V) -> Self::V;
     fn negate(&self, a: Self::V) -> Self::V;
+    /// Whether `a` is the bottom (the identity of `join`).
+    fn is_bottom(&self, a: Self::V) -> bool;
 }
 
 struct Boolean;
@@ -155,6 +182,9 @@ impl Domain for Boolean {
         a || b
     }
     fn negate(&self, a: bool) -> bool {
+        !a
+    }
+    fn is_bottom(&self, a: bool) -> bool {
         !a
     }
 }
@@ -177,6 +207,9 @@ impl Domain for Robustness {
     }
     fn negate(&self, a: f64) -> f64 {
         -a
+    }
+    fn is_bottom(&self, a: f64) -> bool {
+        a <= -self.0
     }
 }
 
@@ -237,11 +270,6 @@ fn columns(
         robs.tasks[child.index()] = Some(prefix_column(&Robustness(settings.rho_max), &robs, f, n));
     }
     Ok((bools, robs))
-}
-
-/// The value of `f` at 0 on every prefix s_0 … s_t.
-fn prefix_column<D: Domain>(d: &D, cols: &Columns<D::V>, f: &Formula, n: usize) -> Vec<D::V> {
-    (0..n).map(|t| window(d, cols, f, 0, t)[0]).collect()
 }
 
 fn literal<D: Domain>(d: &D, cols: &Columns<D::V>, l: Literal, lo: usize, hi: usize) -> Vec<D::V> {
@@ -306,30 +334,8 @@ fn window<D: Domain>(d: &D, cols: &Columns<D::V>, f: &Formula, lo: usize, hi: us
             }
             out
         }
-        Node::Window(rho, psi) => {
-            let sb = window(d, cols, psi, lo, hi);
-            let mut out = vec![d.bottom(); n];
-            for (end, &b_at_end) in sb.iter().enumerate() {
-                let w = window(d, cols, rho, lo, lo + end);
-                for k in 0..=end {
-                    out[k] = d.join(out[k], d.meet(b_at_end, w[k]));
-                }
-            }
-            out
-        }
-        Node::Then(a, b) => {
-            let sb = window(d, cols, b, lo, hi);
-            let mut out = vec![d.bottom(); n];
-            for (end, &b_at_end) in sb.iter().enumerate() {
-                // w[k] = ρ(φ, s[lo+k ..= lo+end], lo+k)
-                let w = window(d, cols, a, lo, lo + end);
-                let mut left = d.bottom();
-                for k in (0..end).rev() {
-                    left = d.join(left, w[k]);
-                    out[k] = d.join(out[k], d.meet(b_at_end, left));
-                }
-            }
-            out
+        Node::Then(..) | Node::Window(..) => {
+            unreachable!("`T` over a temporal left operand is judged by the forward pass")
         }
     }
 }
