@@ -260,8 +260,17 @@ impl Dfa {
                 incoming[*t as usize].push((s, e as u32));
             }
         }
-        let mut in_work = vec![true; blocks.len()];
-        let mut work: VecDeque<u32> = (0..blocks.len() as u32).collect();
+        // The automaton is complete, so the letters from any state into all states are every
+        // letter, and splitting by one of the two first blocks splits by the other too: only
+        // the smaller goes into the work list (and later, all pieces of a split block but
+        // the largest, when the block itself is not waiting).
+        let mut in_work = vec![false; blocks.len()];
+        let mut work: VecDeque<u32> = VecDeque::new();
+        if blocks.len() == 2 {
+            let smaller = u32::from(blocks[1].len() < blocks[0].len());
+            in_work[smaller as usize] = true;
+            work.push_back(smaller);
+        }
         while let Some(splitter) = work.pop_front() {
             in_work[splitter as usize] = false;
             // the letters leading from each predecessor into the splitter

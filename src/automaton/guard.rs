@@ -356,18 +356,21 @@ fn cover(f: &Letters, primes: &[Cube]) -> Vec<Cube> {
     drop_redundant(chosen.into_iter().map(|i| primes[i]).collect(), atoms)
 }
 
-/// Drops, from the last to the first, every cube that the others cover.
+/// Drops, from the last to the first, every cube that the others cover (the cubes before it,
+/// and those after it that were kept).
 fn drop_redundant(mut cubes: Vec<Cube>, atoms: usize) -> Vec<Cube> {
-    let mut i = cubes.len();
-    while i > 0 {
-        i -= 1;
-        let others = cubes
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != i)
-            .fold(Letters::none(atoms), |acc, (_, c)| acc.or(&c.letters(atoms)));
-        if others.contains_cube(cubes[i].care, cubes[i].value) {
+    let mut before = vec![Letters::none(atoms)];
+    for c in &cubes {
+        let union = before.last().expect("starts with one").or(&c.letters(atoms));
+        before.push(union);
+    }
+    let mut kept_after = Letters::none(atoms);
+    for i in (0..cubes.len()).rev() {
+        let c = cubes[i];
+        if before[i].or(&kept_after).contains_cube(c.care, c.value) {
             cubes.remove(i);
+        } else {
+            kept_after = kept_after.or(&c.letters(atoms));
         }
     }
     cubes

@@ -321,13 +321,14 @@ impl Builder {
 
     /// The diagram rooted at `root`.
     pub(crate) fn finish(&self, root: u32) -> Bdd {
-        copy_canonical(self.num_vars, root, |p| self.nodes[p as usize])
+        let index = vec![u32::MAX; self.nodes.len()];
+        copy_canonical(self.num_vars, root, index, |p| self.nodes[p as usize])
     }
 }
 
 /// The sub-diagram of `bdd` rooted at `root`, laid out canonically, over `num_vars` variables.
 pub(crate) fn sub_diagram(bdd: &Bdd, root: BddPointer, num_vars: u16) -> Bdd {
-    copy_canonical(num_vars, root.to_index() as u32, |p| {
+    copy_canonical(num_vars, root.to_index() as u32, FxHashMap::default(), |p| {
         let p = BddPointer::from_index(p as usize);
         (
             bdd.var_of(p).to_index() as u16,
@@ -337,31 +338,58 @@ pub(crate) fn sub_diagram(bdd: &Bdd, root: BddPointer, num_vars: u16) -> Bdd {
     })
 }
 
+/// Where [`copy_canonical`] keeps the new index of each node it has copied.
+trait NodeIndex {
+    fn get(&self, p: u32) -> Option<u32>;
+    fn set(&mut self, p: u32, i: u32);
+}
+
+/// For node ids below a bound that the copy's work is proportional to.
+impl NodeIndex for Vec<u32> {
+    fn get(&self, p: u32) -> Option<u32> {
+        Some(self[p as usize]).filter(|&i| i != u32::MAX)
+    }
+    fn set(&mut self, p: u32, i: u32) {
+        self[p as usize] = i;
+    }
+}
+
+/// For a small part of a large diagram.
+impl NodeIndex for FxHashMap<u32, u32> {
+    fn get(&self, p: u32) -> Option<u32> {
+        FxHashMap::get(self, &p).copied()
+    }
+    fn set(&mut self, p: u32, i: u32) {
+        self.insert(p, i);
+    }
+}
+
 /// Copies the diagram below `root` (`node(p)` gives `(var, low, high)`; 0 and 1 are the
-/// terminals) in post-order, high edge first.
-fn copy_canonical(num_vars: u16, root: u32, node: impl Fn(u32) -> (u16, u32, u32)) -> Bdd {
+/// terminals) in post-order, high edge first, with `index` empty but for the terminals.
+fn copy_canonical(
+    num_vars: u16,
+    root: u32,
+    mut index: impl NodeIndex,
+    node: impl Fn(u32) -> (u16, u32, u32),
+) -> Bdd {
     let zero = BddNode::mk_zero(num_vars);
     let one = BddNode::mk_one(num_vars);
     if root == ZERO {
         return Bdd::from_nodes(&[zero]).expect("the false diagram");
     }
     let mut out = vec![zero, one];
-    let mut index: FxHashMap<u32, u32> = FxHashMap::default();
-    index.insert(ZERO, 0);
-    index.insert(ONE, 1);
+    index.set(ZERO, 0);
+    index.set(ONE, 1);
     let mut stack = vec![(root, false)];
     while let Some((p, expanded)) = stack.pop() {
-        if index.contains_key(&p) {
+        if index.get(p).is_some() {
             continue;
         }
         let (var, lo, hi) = node(p);
         if expanded {
-            let n = BddNode::mk_node(
-                BddVariable::from_index(var as usize),
-                BddPointer::from_index(index[&lo] as usize),
-                BddPointer::from_index(index[&hi] as usize),
-            );
-            index.insert(p, out.len() as u32);
+            let at = |q: u32| BddPointer::from_index(index.get(q).expect("copied") as usize);
+            let n = BddNode::mk_node(BddVariable::from_index(var as usize), at(lo), at(hi));
+            index.set(p, out.len() as u32);
             out.push(n);
         } else {
             stack.push((p, true));

@@ -214,11 +214,13 @@ impl Automaton {
 
     /// The letters that leave `state` for another state that is not the trap.
     pub fn progress_letters(&self, state: u32) -> Letters {
+        // the edges partition the alphabet: what does not stay or fall into the trap
         self.dfa
             .edges(state)
             .iter()
-            .filter(|(t, _)| *t != state && Some(*t) != self.trap)
+            .filter(|(t, _)| *t == state || Some(*t) == self.trap)
             .fold(Letters::none(self.dfa.atoms()), |acc, (_, l)| acc.or(l))
+            .not()
     }
 
     /// D^q: the disjunction of the guards of the edges that leave `state` for another state

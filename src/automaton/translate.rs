@@ -104,8 +104,6 @@ struct Translator {
     ids: FxHashMap<Obligation, u32>,
     expansions: Vec<Option<Bdd>>,
     exists: u32,
-    /// The letters where atom i is false (entry 2i) and true (2i + 1).
-    atom_letters: Vec<Letters>,
     /// Each obligation's direct implications (obligations it implies), by syntactic rules.
     implies: Vec<Vec<u32>>,
     /// Memo of the syntactic implication check, by the formulas' addresses (every formula it
@@ -126,9 +124,6 @@ impl Translator {
             ids: FxHashMap::default(),
             expansions: Vec::new(),
             exists: 0,
-            atom_letters: (0..atoms.len())
-                .flat_map(|i| [false, true].map(|v| Letters::literal(atoms.len(), i, v)))
-                .collect(),
             implies: Vec::new(),
             implication_memo: FxHashMap::default(),
             by_addr: FxHashMap::default(),
@@ -452,8 +447,10 @@ impl Translator {
     }
 
     /// The letter classes of an expansion, each with its successor state: the diagram cut
-    /// where the atoms end. The letters that reach each node are pushed from the root down, so
-    /// each node of the atoms' part is visited once.
+    /// where the atoms end. The cuts are taken in the order a walk from the root (high edge
+    /// first) meets them; each cut's class is the atoms' part of the diagram with that cut as
+    /// `true` and every other as `false`, built node by node over the nodes that reach the cut
+    /// (found upwards from it), so the work follows the classes' own diagrams.
     fn classes(&self, expansion: &Bdd) -> Vec<(Letters, Bdd)> {
         let n = self.atoms;
         let is_atom = |p: BddPointer| !p.is_terminal() && expansion.var_of(p).to_index() < n;
@@ -462,35 +459,60 @@ impl Translator {
             return vec![(Letters::all(n), sub_diagram(expansion, root, MAX_VARIABLES))];
         }
         // children come before their parents in the diagram's layout
-        let mut reach: Vec<Option<Letters>> = vec![None; expansion.size()];
-        reach[root.to_index()] = Some(Letters::all(n));
+        let size = expansion.size();
         let mut cuts: Vec<BddPointer> = Vec::new();
+        let mut is_cut = vec![false; size];
+        let mut parents: Vec<Vec<u32>> = vec![Vec::new(); size];
         for p in expansion.pointers().rev() {
             if !is_atom(p) {
                 continue;
             }
-            let Some(here) = reach[p.to_index()].take() else { continue };
-            let v = expansion.var_of(p).to_index();
-            for (child, positive) in
-                [(expansion.high_link_of(p), true), (expansion.low_link_of(p), false)]
-            {
-                let part = here.and(&self.atom_letters[2 * v + usize::from(positive)]);
-                let slot = &mut reach[child.to_index()];
-                *slot = Some(match slot.take() {
-                    Some(l) => l.or(&part),
-                    None => {
-                        if !is_atom(child) {
-                            cuts.push(child);
-                        }
-                        part
-                    }
-                });
+            for child in [expansion.high_link_of(p), expansion.low_link_of(p)] {
+                parents[child.to_index()].push(p.to_index() as u32);
+                if !is_atom(child) && !is_cut[child.to_index()] {
+                    is_cut[child.to_index()] = true;
+                    cuts.push(child);
+                }
             }
         }
-        cuts.into_iter()
-            .map(|c| {
-                let letters = reach[c.to_index()].take().expect("reached");
-                (letters, sub_diagram(expansion, c, MAX_VARIABLES))
+        let mut mark = vec![u32::MAX; size];
+        let mut image = vec![ZERO; size];
+        let mut above: Vec<u32> = Vec::new();
+        let mut stack: Vec<u32> = Vec::new();
+        cuts.iter()
+            .enumerate()
+            .map(|(c, &cut)| {
+                let c = c as u32;
+                mark[cut.to_index()] = c;
+                image[cut.to_index()] = ONE;
+                above.clear();
+                stack.push(cut.to_index() as u32);
+                while let Some(q) = stack.pop() {
+                    for &p in &parents[q as usize] {
+                        if mark[p as usize] != c {
+                            mark[p as usize] = c;
+                            above.push(p);
+                            stack.push(p);
+                        }
+                    }
+                }
+                above.sort_unstable();
+                let mut b = Builder::new(n as u16);
+                for &p in &above {
+                    let ptr = BddPointer::from_index(p as usize);
+                    let image_of = |q: BddPointer| {
+                        if mark[q.to_index()] == c {
+                            image[q.to_index()]
+                        } else {
+                            ZERO
+                        }
+                    };
+                    let lo = image_of(expansion.low_link_of(ptr));
+                    let hi = image_of(expansion.high_link_of(ptr));
+                    image[p as usize] = b.mk(expansion.var_of(ptr).to_index() as u16, lo, hi);
+                }
+                let class = Letters::from_bdd(b.finish(image[root.to_index()]));
+                (class, sub_diagram(expansion, cut, MAX_VARIABLES))
             })
             .collect()
     }

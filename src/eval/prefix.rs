@@ -167,6 +167,10 @@ fn end(f: &Formula) -> Formula {
     }
 }
 
+/// An interned expansion term: condition ids that must hold now, obligation ids for the next
+/// step.
+type IdTerm = (Vec<u32>, Vec<u32>);
+
 /// A set of obligations: its end value and, once asked for, its transitions.
 struct Set {
     obligations: Vec<u32>,
@@ -180,7 +184,7 @@ struct Runs<'a, D: Domain> {
     cols: &'a Columns<D::V>,
     obligations: Vec<Formula>,
     obligation_ids: HashMap<Formula, u32>,
-    expansions: Vec<Option<Vec<(Vec<u32>, Vec<u32>)>>>,
+    expansions: Vec<Option<Vec<IdTerm>>>,
     conditions: Vec<Formula>,
     condition_ids: HashMap<Formula, u32>,
     sets: Vec<Set>,
@@ -280,7 +284,7 @@ impl<'a, D: Domain> Runs<'a, D> {
         if self.sets[s as usize].transitions.is_some() {
             return;
         }
-        let mut product: Vec<(Vec<u32>, Vec<u32>)> = vec![(Vec::new(), Vec::new())];
+        let mut product: Vec<IdTerm> = vec![(Vec::new(), Vec::new())];
         for o in self.sets[s as usize].obligations.clone() {
             let expansion = self.expansion(o);
             let mut next = Vec::with_capacity(product.len() * expansion.len());
@@ -308,12 +312,12 @@ impl<'a, D: Domain> Runs<'a, D> {
         self.sets[s as usize].transitions = Some(ts);
     }
 
-    fn expansion(&mut self, o: u32) -> Vec<(Vec<u32>, Vec<u32>)> {
+    fn expansion(&mut self, o: u32) -> Vec<IdTerm> {
         if let Some(e) = &self.expansions[o as usize] {
             return e.clone();
         }
         let terms = expand(&self.obligations[o as usize].clone());
-        let e: Vec<(Vec<u32>, Vec<u32>)> = terms
+        let e: Vec<IdTerm> = terms
             .iter()
             .map(|t| {
                 let now = t.now.iter().map(|c| self.condition(c)).collect();
