@@ -358,22 +358,70 @@ fn cover(f: &Letters, primes: &[Cube]) -> Vec<Cube> {
 
 /// Drops, from the last to the first, every cube that the others cover (the cubes before it,
 /// and those after it that were kept).
-fn drop_redundant(mut cubes: Vec<Cube>, atoms: usize) -> Vec<Cube> {
-    let mut before = vec![Letters::none(atoms)];
-    for c in &cubes {
-        let union = before.last().expect("starts with one").or(&c.letters(atoms));
-        before.push(union);
-    }
-    let mut kept_after = Letters::none(atoms);
-    for i in (0..cubes.len()).rev() {
+fn drop_redundant(mut cubes: Vec<Cube>, _atoms: usize) -> Vec<Cube> {
+    let mut i = cubes.len();
+    let mut rest = Vec::with_capacity(cubes.len());
+    while i > 0 {
+        i -= 1;
         let c = cubes[i];
-        if before[i].or(&kept_after).contains_cube(c.care, c.value) {
+        rest.clear();
+        rest.extend(cubes.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &d)| d));
+        if covers_cube(&rest, c) {
             cubes.remove(i);
-        } else {
-            kept_after = kept_after.or(&c.letters(atoms));
         }
     }
     cubes
+}
+
+/// Whether the union of `cubes` contains cube `c`: the cubes that meet `c`, with `c`'s
+/// literals removed, must cover every letter.
+fn covers_cube(cubes: &[Cube], c: Cube) -> bool {
+    let within: Vec<Cube> = cubes
+        .iter()
+        .filter(|d| (d.value ^ c.value) & d.care & c.care == 0)
+        .map(|d| Cube { care: d.care & !c.care, value: d.value & !c.care })
+        .collect();
+    tautology(&within)
+}
+
+/// Whether a sum of cubes is `true`: by Shannon expansion on the variable most cubes read,
+/// with the unate shortcut (a sum in which no variable appears in both polarities is `true`
+/// only if it holds the empty cube).
+fn tautology(cubes: &[Cube]) -> bool {
+    if cubes.iter().any(|c| c.care == 0) {
+        return true;
+    }
+    if cubes.is_empty() {
+        return false;
+    }
+    let (mut pos, mut neg) = (0u64, 0u64);
+    for c in cubes.iter() {
+        pos |= c.care & c.value;
+        neg |= c.care & !c.value;
+    }
+    let binate = pos & neg;
+    if binate == 0 {
+        return false;
+    }
+    let mut best = (0usize, 0u32);
+    let mut rest = binate;
+    while rest != 0 {
+        let v = rest.trailing_zeros();
+        rest &= rest - 1;
+        let n = cubes.iter().filter(|c| c.care >> v & 1 == 1).count();
+        if n > best.0 {
+            best = (n, v);
+        }
+    }
+    let bit = 1u64 << best.1;
+    [0u64, bit].iter().all(|&value| {
+        let half: Vec<Cube> = cubes
+            .iter()
+            .filter(|c| c.care & bit == 0 || c.value & bit == value)
+            .map(|c| Cube { care: c.care & !bit, value: c.value & !bit })
+            .collect();
+        tautology(&half)
+    })
 }
 
 /// Minato and Morreale's irredundant sum of products of `f`, each cube widened to a prime.

@@ -27,6 +27,10 @@ SEED = 20240611
 DEFAULT_COUNT = 250
 ATOM_POOL = "abcde"
 MAX_NODES = 25
+# With --atoms LO-HI: formulas over exactly k atoms, k ~ U{LO..HI}, from this pool, of 2k to
+# 2k + WIDE_EXTRA_NODES nodes.
+WIDE_POOL = "abcdefghijklmnop"
+WIDE_EXTRA_NODES = 12
 
 # ---------------------------------------------------------------------------------------------
 # Formula generator
@@ -116,9 +120,11 @@ def to_text(f, top=True):
     return text if top else f"({text})"
 
 
-def generate(seed, count):
+def generate(seed, count, atom_range=None):
     """`count` distinct formulas: k ~ U{1..5} atoms (the first k of a..e, each occurring, unless
-    the formula has fewer than k leaves), size ~ U{1..25} nodes, the shape drawn top-down."""
+    the formula has fewer than k leaves), size ~ U{1..25} nodes, the shape drawn top-down. With
+    `atom_range` (lo, hi): k ~ U{lo..hi} atoms of WIDE_POOL, every one occurring, size ~
+    U{2k..2k + WIDE_EXTRA_NODES} (a shape with fewer than k leaves is drawn again)."""
     rng = random.Random(seed)
     seen, out = set(), []
     tries = 0
@@ -126,18 +132,35 @@ def generate(seed, count):
         tries += 1
         if tries > 100 * count:
             raise RuntimeError("generator could not find enough distinct formulas")
-        k = rng.randint(1, len(ATOM_POOL))
-        size = rng.randint(1, MAX_NODES)
-        while True:  # all k atoms occur, unless the formula has fewer leaves
-            f = gen_formula(rng, size, list(ATOM_POOL[:k]))
-            if len(formula_atoms(f)) == min(k, count_leaves(f)):
-                break
+        if atom_range:
+            k = rng.randint(*atom_range)
+            f = gen_formula(rng, rng.randint(2 * k, 2 * k + WIDE_EXTRA_NODES), list(WIDE_POOL[:k]))
+            if count_leaves(f) < k:
+                continue
+            # every one of the k atoms at some leaf, the other leaves drawn at random
+            names = list(WIDE_POOL[:k]) + [rng.choice(WIDE_POOL[:k]) for _ in range(count_leaves(f) - k)]
+            rng.shuffle(names)
+            f = relabel(f, iter(names))
+        else:
+            k = rng.randint(1, len(ATOM_POOL))
+            size = rng.randint(1, MAX_NODES)
+            while True:  # all k atoms occur, unless the formula has fewer leaves
+                f = gen_formula(rng, size, list(ATOM_POOL[:k]))
+                if len(formula_atoms(f)) == min(k, count_leaves(f)):
+                    break
         text = to_text(f)
         if text in seen:
             continue
         seen.add(text)
         out.append((text, sorted(formula_atoms(f)), formula_size(f), f))
     return out
+
+
+def relabel(f, names):
+    """`f` with its leaves' atoms taken in order from the iterator `names`."""
+    if f[0] in ("atom", "not"):
+        return (f[0], next(names))
+    return (f[0],) + tuple(relabel(sub, names) for sub in f[1:])
 
 
 def parse_formula(text):
@@ -199,16 +222,40 @@ def parse_formula(text):
 
 
 def random_words(rng, atoms, count, max_len=8):
-    """`count` non-empty words: every word of length 1, every word of length 2 if those take at
-    most half of `count`, and random words of random length 1..max_len for the rest."""
+    """`count` non-empty words: every word of length 1 (if there are at most `count`), every word
+    of length 2 if those take at most half of `count`, and random words of random length
+    1..max_len for the rest."""
     nl = 1 << len(atoms)
-    words = [[x] for x in range(nl)]
+    words = [[x] for x in range(nl)] if nl <= count else []
     if nl + nl * nl <= count // 2:
         words += [[x, y] for x in range(nl) for y in range(nl)]
     words = words[:count]
     while len(words) < count:
         words.append([rng.randrange(nl) for _ in range(rng.randint(1, max_len))])
     return words
+
+
+def atom_masks(atoms):
+    """Bit-parallel letter sets: for each atom, the int whose bit `letter` is set where the atom
+    holds in that letter (2^len(atoms) bits), and the mask of every letter."""
+    nl = 1 << len(atoms)
+    full = (1 << nl) - 1
+    masks = {}
+    for i, a in enumerate(atoms):
+        block = (1 << (1 << i)) - 1  # 2^i ones: the letters below 2^i, where atom i is false
+        period = 1 << (i + 1)
+        pattern = block << (1 << i)  # then 2^i letters where it holds
+        m = 0
+        for start in range(0, nl, period):
+            m |= pattern << start
+        masks[a] = m
+    return masks, full
+
+
+def mask_letters(mask):
+    """The letters (bit positions) set in `mask`, in increasing order."""
+    bits = bin(mask)[:1:-1]
+    return [i for i, c in enumerate(bits) if c == "1"]
 
 
 def word_valuations(atoms, word):
@@ -457,39 +504,50 @@ class BoolParser:
         raise ValueError(f"guard: unexpected {tok!r}")
 
 
-def eval_bool(e, env):
+def eval_mask(e, env, full):
+    """The letters where guard `e` holds, bit-parallel (`env`: atom -> its mask; `full`: every
+    letter)."""
     k = e[0]
     if k == "const":
-        return e[1]
+        return full if e[1] else 0
     if k == "var":
         return env[e[1]]
     if k == "not":
-        return not eval_bool(e[1], env)
+        return full ^ eval_mask(e[1], env, full)
     if k == "and":
-        return eval_bool(e[1], env) and eval_bool(e[2], env)
+        return eval_mask(e[1], env, full) & eval_mask(e[2], env, full)
     if k == "or":
-        return eval_bool(e[1], env) or eval_bool(e[2], env)
+        return eval_mask(e[1], env, full) | eval_mask(e[2], env, full)
     if k == "xor":
-        return eval_bool(e[1], env) != eval_bool(e[2], env)
-    name, args = e[1], [eval_bool(x, env) for x in e[2]]
+        return eval_mask(e[1], env, full) ^ eval_mask(e[2], env, full)
+    name, args = e[1], [eval_mask(x, env, full) for x in e[2]]
     if name == "implies":
-        return (not args[0]) or args[1]
+        return (full ^ args[0]) | args[1]
     if name == "equivalent":
-        return all(x == args[0] for x in args)
+        same_true, same_false = full, full
+        for x in args:
+            same_true &= x
+            same_false &= full ^ x
+        return same_true | same_false
     if name == "ite":
-        return args[1] if args[0] else args[2]
+        return (args[0] & args[1]) | ((full ^ args[0]) & args[2])
     if name == "xor":
-        return sum(args) % 2 == 1
-    if name == "nand":
-        return not all(args)
-    if name == "nor":
-        return not any(args)
-    if name == "and":
-        return all(args)
-    if name == "or":
-        return any(args)
+        acc = 0
+        for x in args:
+            acc ^= x
+        return acc
+    if name in ("nand", "and"):
+        acc = full
+        for x in args:
+            acc &= x
+        return full ^ acc if name == "nand" else acc
+    if name in ("nor", "or"):
+        acc = 0
+        for x in args:
+            acc |= x
+        return full ^ acc if name == "nor" else acc
     if name == "not":
-        return not args[0]
+        return full ^ args[0]
     raise ValueError(name)
 
 
@@ -553,7 +611,7 @@ def parse_mona_dot(dot, atoms):
             names.append(s)
     index = {s: i for i, s in enumerate(names)}
     nl = 1 << len(atoms)
-    envs = [{a: bool(letter >> i & 1) for i, a in enumerate(atoms)} for letter in range(nl)]
+    env, full = atom_masks(atoms)
     delta = [[None] * nl for _ in names]
     labels = {}
     for src, dst, label in edges:
@@ -563,11 +621,10 @@ def parse_mona_dot(dot, atoms):
             raise ValueError(f"guard {label!r} names {sorted(unknown)}, not atoms of the formula")
         s, t = index[src], index[dst]
         labels.setdefault((s, t), []).append(label)
-        for letter in range(nl):
-            if eval_bool(expr, envs[letter]):
-                if delta[s][letter] is not None:
-                    raise ValueError(f"non-deterministic at DOT state {src} on {letter_text(atoms, letter)}")
-                delta[s][letter] = t
+        for letter in mask_letters(eval_mask(expr, env, full)):
+            if delta[s][letter] is not None:
+                raise ValueError(f"non-deterministic at DOT state {src} on {letter_text(atoms, letter)}")
+            delta[s][letter] = t
     return DFA(atoms, len(names), 0, {index[s] for s in accepting}, delta, labels, names)
 
 
@@ -590,6 +647,7 @@ def tlc_dfa(artifact, atoms):
     n = len(states)
     nl = 1 << len(atoms)
     pos = [atoms.index(a) for a in names]
+    env, full = atom_masks(atoms)
     delta = [[None] * nl for _ in range(n)]
     labels = {}
     for e in aut["edges"]:
@@ -600,11 +658,14 @@ def tlc_dfa(artifact, atoms):
         for cube in e["cubes"]:
             if len(cube) != len(names):
                 raise ValueError(f"cube {cube!r} has not one character per atom {names}")
-            for letter in range(nl):
-                if all(c == "-" or (c == "1") == bool(letter >> p & 1) for c, p in zip(cube, pos)):
-                    if delta[s][letter] is not None and delta[s][letter] != t:
-                        problems.append(f"non-deterministic at state {s} on {letter_text(atoms, letter)}")
-                    delta[s][letter] = t
+            mask = full
+            for c, p in zip(cube, pos):
+                if c != "-":
+                    mask &= env[atoms[p]] if c == "1" else full ^ env[atoms[p]]
+            for letter in mask_letters(mask):
+                if delta[s][letter] is not None and delta[s][letter] != t:
+                    problems.append(f"non-deterministic at state {s} on {letter_text(atoms, letter)}")
+                delta[s][letter] = t
     acc = {q for q, st in enumerate(states) if st.get("accepting")}
     traps = {q for q, st in enumerate(states) if st.get("trap")}
     dfa = DFA(atoms, n, aut.get("initial", 0), acc, delta, labels)
@@ -618,6 +679,33 @@ def tlc_dfa(artifact, atoms):
         if dead != traps:
             problems.append(f"states flagged trap {sorted(traps)}, but the rejecting sinks are {sorted(dead)}")
     return dfa, traps, problems
+
+
+LTLF2DFA_CHILD = """
+import sys
+from ltlf2dfa.parser.ltlf import LTLfParser
+sys.stdout.write(LTLfParser()(sys.argv[1]).to_dfa())
+"""
+
+
+def ltlf2dfa_child(text, limit):
+    """ltlf2dfa's DOT for `text` from a child process of this Python (its session killed at
+    `limit` seconds, MONA with it): (dot, None), (None, "timeout") or (None, error). ltlf2dfa
+    also stops MONA itself after a while, and then fails reading its missing output: that
+    counts as a time-out too."""
+    proc = subprocess.Popen([sys.executable, "-c", LTLF2DFA_CHILD, text], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=limit)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, 9)
+        proc.communicate()
+        return None, "timeout"
+    if proc.returncode != 0:
+        if "TypeError: argument of type 'bool' is not iterable" in err:
+            return None, "timeout"  # MONA stopped by ltlf2dfa's own time limit
+        return None, f"ltlf2dfa exited {proc.returncode}: {err.strip()[-2000:]}"
+    return out, None
 
 
 def run_tlc_batch(tlc, formulas, workdir):
@@ -644,14 +732,14 @@ def run_tlc_batch(tlc, formulas, workdir):
 
 
 def run_tlc_spec(tlc, formulas, workdir):
-    """All formulas as the tasks t0, t1, ... of one spec file, over predicates a..e (`a` is
+    """All formulas as the tasks t0, t1, ... of one spec file, over predicates a..p (`a` is
     `xa > 0`), compiled by one `tlc compile` process: (one artifact per formula, wall seconds).
     Fails if the artifact does not hold every task."""
     path = os.path.join(workdir, "formulas.tl")
     with open(path, "w", encoding="utf-8") as fh:
         fh.write("// generated by tools/ltlf2dfa/crosscheck.py\n")
-        fh.write("var " + ", ".join("x" + a for a in ATOM_POOL) + ";\n")
-        fh.write("".join(f"pred {a} = x{a} > 0;\n" for a in ATOM_POOL))
+        fh.write("var " + ", ".join("x" + a for a in WIDE_POOL) + ";\n")
+        fh.write("".join(f"pred {a} = x{a} > 0;\n" for a in WIDE_POOL))
         fh.write("".join(f"task t{i} = {f};\n" for i, f in enumerate(formulas)))
     out = os.path.join(workdir, "spec.json")
     t0 = time.perf_counter()
@@ -697,10 +785,17 @@ def main():
     ap.add_argument("--per-process", action="store_true", help="skip the one-process tlc run (timing per process only)")
     ap.add_argument("--formula", action="append", default=[], help="check these formulas instead of random ones")
     ap.add_argument("--list", action="store_true", help="print the generated formulas and exit")
+    ap.add_argument("--atoms", default=None, metavar="LO-HI",
+                    help="formulas over exactly k atoms, k from LO to HI (at most 16; e.g. 8-14), instead of 1..5")
+    ap.add_argument("--mona-timeout", type=float, default=None, metavar="S",
+                    help="run ltlf2dfa in a child process per formula and leave out the formulas it does "
+                         "not finish within S seconds (default with --atoms: 60; otherwise none, in-process)")
     ap.add_argument("--words", type=int, default=100,
                     help="sampled words per formula for checking ltlf2dfa against SPEC section 2 (default 100)")
     ap.add_argument("-v", "--verbose", action="store_true", help="one line per formula")
     args = ap.parse_args()
+    if args.mona_timeout is None and args.atoms:
+        args.mona_timeout = 60.0
 
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     target = os.environ.get("CARGO_TARGET_DIR") or os.path.join(root, "target")
@@ -715,7 +810,13 @@ def main():
                 ap.error(f"--formula {text!r}: {exc}")
             items.append((text, sorted(formula_atoms(tree)), formula_size(tree), tree))
     else:
-        items = generate(args.seed, args.count)
+        atom_range = None
+        if args.atoms:
+            m = re.fullmatch(r"(\d+)-(\d+)", args.atoms)
+            if not m or not 1 <= int(m.group(1)) <= int(m.group(2)) <= len(WIDE_POOL):
+                ap.error(f"--atoms {args.atoms!r}: give LO-HI with 1 <= LO <= HI <= {len(WIDE_POOL)}")
+            atom_range = (int(m.group(1)), int(m.group(2)))
+        items = generate(args.seed, args.count, atom_range)
     if args.list:
         for text, _, size, _ in items:
             print(f"{size:3}  {text}")
@@ -723,25 +824,52 @@ def main():
     formulas = [x[0] for x in items]
     if not args.no_tlc and not os.access(tlc, os.X_OK):
         ap.error(f"no tlc binary at {tlc} (build it with `cargo build --release`, or pass --tlc)")
-    print(f"crosscheck tlc vs ltlf2dfa+MONA: {len(items)} formulas, seed {args.seed}, "
-          f"atoms from {ATOM_POOL[0]}..{ATOM_POOL[-1]}, up to {MAX_NODES} nodes")
+    pool = WIDE_POOL if args.atoms else ATOM_POOL
+    shape = (f"{args.atoms} atoms each, of {pool[0]}..{pool[-1]}, 2k to 2k + {WIDE_EXTRA_NODES} nodes"
+             if args.atoms else f"atoms from {pool[0]}..{pool[-1]}, up to {MAX_NODES} nodes")
+    print(f"crosscheck tlc vs ltlf2dfa+MONA: {len(items)} formulas, seed {args.seed}, {shape}")
 
-    # --- ltlf2dfa, sequentially in this process (it writes its MONA input in its package folder)
-    from ltlf2dfa.parser.ltlf import LTLfParser  # noqa: E402  (the venv's package)
-
+    # --- ltlf2dfa, sequentially (it writes its MONA input in its package folder): in this
+    # process, or with --mona-timeout one child process per formula, stopped at the limit
     mona_dots, mona_times, mona_errors = [], [], {}
-    parser = LTLfParser()
+    given_up = []
     t_all = time.perf_counter()
+    if args.mona_timeout is None:
+        from ltlf2dfa.parser.ltlf import LTLfParser  # noqa: E402  (the venv's package)
+
+        parser = LTLfParser()
     for i, text in enumerate(formulas):
         t0 = time.perf_counter()
-        try:
-            dot = parser(text).to_dfa()
-        except Exception as exc:  # MONA timeout gives a TypeError inside ltlf2dfa
-            dot = None
-            mona_errors[i] = f"{type(exc).__name__}: {exc}"
+        if args.mona_timeout is not None:
+            dot, err = ltlf2dfa_child(text, args.mona_timeout)
+            if err == "timeout":
+                given_up.append(i)
+            elif err:
+                mona_errors[i] = err
+        else:
+            try:
+                dot = parser(text).to_dfa()
+            except Exception as exc:  # MONA timeout gives a TypeError inside ltlf2dfa
+                dot = None
+                mona_errors[i] = f"{type(exc).__name__}: {exc}"
         mona_times.append(time.perf_counter() - t0)
         mona_dots.append(dot)
     mona_wall = time.perf_counter() - t_all
+    if given_up:
+        print(f"ltlf2dfa+MONA gave no DFA (within {args.mona_timeout:g} s, or MONA's own limit) for {len(given_up)} of "
+              f"{len(items)} formulas; they are left out:")
+        for i in given_up:
+            print(f"  {formulas[i]}")
+        keep = [i for i in range(len(items)) if i not in set(given_up)]
+        if not keep:
+            print("FAIL: no formula left to compare")
+            return 1
+        mona_wall -= sum(mona_times[i] for i in given_up)
+        items = [items[i] for i in keep]
+        formulas = [formulas[i] for i in keep]
+        mona_dots = [mona_dots[i] for i in keep]
+        mona_times = [mona_times[i] for i in keep]
+        mona_errors = {keep.index(i): e for i, e in mona_errors.items()}
 
     # --- tlc: every formula by its own `tlc compile -e` process (these artifacts are checked),
     # then, for the timing, all formulas by one process if tlc can (and those artifacts must
