@@ -6,8 +6,8 @@ The config is the paper's Table 1 (tlc's PpoConfig defaults) plus guidance: the 
 carries ρ of the reward's dense term and its gradient. Mapped onto SB3's PPO: 10 episodes of
 150 steps per iteration (n_steps = 1500 over 10 environments of 150), minibatch 64, 10 epochs,
 learning rate 1e-4, γ = λ = 0.98, clip 0.2, value coefficient 0.1, entropy coefficient 0.14,
-gradient norm 0.5, policy and value networks 300-200-100, integer automaton encoding, the
-paper's reward (γ 0.98). Reports success over 50 deterministic episodes.
+gradient norm 0.5, separate policy and value networks 300-200-100 with ReLU (tlc's networks;
+SB3's MlpPolicy defaults to tanh), integer automaton encoding, the paper's reward (γ 0.98). Reports success over 50 deterministic episodes.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
+import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 
@@ -60,7 +60,9 @@ def main() -> None:
         vf_coef=0.1,
         ent_coef=0.14,
         max_grad_norm=0.5,
-        policy_kwargs=dict(net_arch=dict(pi=[300, 200, 100], vf=[300, 200, 100])),
+        policy_kwargs=dict(
+            net_arch=dict(pi=[300, 200, 100], vf=[300, 200, 100]), activation_fn=torch.nn.ReLU
+        ),
         seed=args.seed,
         device="cpu",
         verbose=0,
