@@ -199,3 +199,34 @@ fn a_scripted_controller_solves_the_task_hierarchical_and_flat() {
         assert!(lengths[25] <= 40, "{path}: median {} steps", lengths[25]);
     }
 }
+
+#[test]
+fn clones_share_dense_guards_and_step_as_fresh_mdps() {
+    // The first clone meets every automaton-state tuple first and fills the shared guards; the
+    // second reads them. Both must pay, step for step, what an MDP of its own pays.
+    for path in ["fixtures/specs/particle.tl", "fixtures/specs/particle_flat.tl"] {
+        let art = artifact(path);
+        let settings = Settings { horizon: 150, ..Settings::default() };
+        let new = || Mdp::new(Particle::new(0.1).unwrap(), &art, art.root.index(), settings);
+        let proto = new().unwrap();
+        let (mut first, mut second, mut fresh) = (proto.clone(), proto.clone(), new().unwrap());
+        for seed in 0..5 {
+            let mut r = [0, 1, 2].map(|_| StdRng::seed_from_u64(seed));
+            scripted_episode(&mut first, &mut r[0]);
+            let [_, r1, r2] = &mut r;
+            second.reset(r1);
+            fresh.reset(r2);
+            let mut k = 0.0f64;
+            loop {
+                k += 1.0;
+                let a = [(0.7 * k).sin(), (0.3 * k).cos()];
+                let (t1, t2) = (second.step(&a, r1), fresh.step(&a, r2));
+                assert_eq!(t1, t2, "{path}: seed {seed}, step {k}");
+                assert_eq!(second.automaton_states(), fresh.automaton_states());
+                if t1.end.terminated || t1.end.truncated {
+                    break;
+                }
+            }
+        }
+    }
+}

@@ -55,6 +55,8 @@
 //! "an automaton enters its trap"; a sub-task in its trap that the root does not need, as in
 //! `F a | F b`, does not end it).
 
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
+
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
 
@@ -155,8 +157,27 @@ struct DenseGuard {
     guard: Guard,
 }
 
-/// An FSA-augmented MDP over an environment.
+/// The dense guards D^{q_C} by automaton-state tuple, each computed the first time a tuple is
+/// met. They depend only on the artifact and the root, so the clones of an MDP share them.
 #[derive(Debug)]
+struct DenseGuards {
+    /// By the tuple's mixed-radix index, when there are at most [`MAX_DENSE_TABLE`] tuples
+    /// (else empty).
+    table: Vec<OnceLock<DenseGuard>>,
+    /// By the same index, when there are more.
+    map: Mutex<FxHashMap<u64, Arc<DenseGuard>>>,
+}
+
+/// The guard of `m`; the maps behind it are never left half-written, so a panic elsewhere
+/// does not spoil them.
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// An FSA-augmented MDP over an environment. A clone (of an MDP whose environment clones)
+/// shares the dense guards computed so far and to come, so N copies of one MDP compute each
+/// guard once (vector environments, parallel rollouts).
+#[derive(Clone, Debug)]
 pub struct Mdp<E: Env> {
     env: E,
     preds: Vec<Predicate>,
@@ -173,10 +194,10 @@ pub struct Mdp<E: Env> {
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
     progress: Vec<Guard>,
-    /// D^{q_C} by the tuple's mixed-radix index: a table when there are few tuples, else a
-    /// map.
-    dense_table: Vec<Option<DenseGuard>>,
-    dense: FxHashMap<u64, DenseGuard>,
+    /// D^{q_C} by the tuple's mixed-radix index, shared with the clones.
+    dense: Arc<DenseGuards>,
+    /// The guards of `dense.map` this MDP has used (no lock on the step path).
+    dense_seen: FxHashMap<u64, Arc<DenseGuard>>,
     /// Predicate values (holds, ρ) by state, for environments with finitely many states
     /// (empty for the others, and where the table would be too large).
     cache: Vec<Option<Box<[PredicateValue]>>>,
@@ -273,12 +294,15 @@ impl<E: Env> Mdp<E> {
             states: vec![0; n],
             previous: vec![0; n],
             hierarchical,
-            dense_table: if tuples <= MAX_DENSE_TABLE {
-                vec![None; tuples as usize]
-            } else {
-                Vec::new()
-            },
-            dense: FxHashMap::default(),
+            dense: Arc::new(DenseGuards {
+                table: if tuples <= MAX_DENSE_TABLE {
+                    (0..tuples).map(|_| OnceLock::new()).collect()
+                } else {
+                    Vec::new()
+                },
+                map: Mutex::default(),
+            }),
+            dense_seen: FxHashMap::default(),
             cache,
             radix,
             potential: 0.0,
@@ -631,18 +655,21 @@ impl<E: Env> Mdp<E> {
     fn dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
         let states = if previous { &self.previous } else { &self.states };
         let key = states.iter().zip(&self.radix).fold(0u64, |k, (&q, &r)| k * r + u64::from(q));
-        let g = if self.dense_table.is_empty() {
-            if !self.dense.contains_key(&key) {
-                let g = self.dense_guard(states);
-                self.dense.insert(key, g);
+        let g = if self.dense.table.is_empty() {
+            if !self.dense_seen.contains_key(&key) {
+                let known = lock(&self.dense.map).get(&key).cloned();
+                let g = match known {
+                    Some(g) => g,
+                    None => {
+                        let g = Arc::new(self.dense_guard(states));
+                        lock(&self.dense.map).entry(key).or_insert(g).clone()
+                    }
+                };
+                self.dense_seen.insert(key, g);
             }
-            &self.dense[&key]
+            &self.dense_seen[&key]
         } else {
-            let i = key as usize;
-            if self.dense_table[i].is_none() {
-                self.dense_table[i] = Some(self.dense_guard(states));
-            }
-            self.dense_table[i].as_ref().expect("just filled")
+            self.dense.table[key as usize].get_or_init(|| self.dense_guard(states))
         };
         let (rho, lit) =
             guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max);

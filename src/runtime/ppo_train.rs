@@ -613,18 +613,18 @@ impl PpoTrainer {
             .thread_count()
             .min(config.episodes_per_iteration.max(config.eval_episodes))
             .max(1);
-        let mut workers = (0..threads)
-            .map(|_| {
-                Ok(Worker {
-                    mdp: Mdp::new(Particle::new(th)?, artifact, root, config.settings())?,
-                    pws: Workspace::new(),
-                    vws: Workspace::new(),
-                    obs64: Vec::new(),
-                    x: DMatrix::zeros(0, 0),
-                    record: false,
-                })
+        // clones of one MDP share its dense guards: each is computed once for all the workers
+        let mdp = Mdp::new(Particle::new(th)?, artifact, root, config.settings())?;
+        let mut workers: Vec<Worker> = (0..threads)
+            .map(|_| Worker {
+                mdp: mdp.clone(),
+                pws: Workspace::new(),
+                vws: Workspace::new(),
+                obs64: Vec::new(),
+                x: DMatrix::zeros(0, 0),
+                record: false,
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
         let mut probe = Vec::new();
         workers[0].mdp.observe(&mut probe, config.automaton_encoding == AutomatonEncoding::OneHot);
         if config.guidance {
