@@ -41,6 +41,7 @@ pub mod syntax;
 pub use error::{Error, ErrorKind, Result};
 pub mod artifact;
 pub mod automaton;
+pub mod dot;
 pub mod eval;
 pub mod hoa;
 pub mod logic;

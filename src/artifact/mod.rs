@@ -33,6 +33,17 @@ pub struct CompiledTask {
     pub atom_names: Vec<String>,
 }
 
+impl CompiledTask {
+    /// The task's title in the exports (`tlc dot`, `tlc hoa`): `name: formula`, or
+    /// `name (flat composition)`.
+    pub fn title(&self) -> String {
+        match &self.formula {
+            Some(f) => format!("{}: {f}", self.name),
+            None => format!("{} (flat composition)", self.name),
+        }
+    }
+}
+
 /// A compiled spec: vars, predicates and every task's automaton.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Artifact {
@@ -153,6 +164,12 @@ impl Artifact {
             tasks,
             root,
         }
+    }
+
+    /// Task `root` and every task beneath it, children first (as `tlc dot` and `tlc hoa` list
+    /// them).
+    pub fn below(&self, root: usize) -> Vec<usize> {
+        crate::automaton::task_order(&self.automata(), root)
     }
 
     /// The task named `name`, or the root.

@@ -10,3 +10,12 @@ pub use ast::*;
 pub use convert::{resolve, to_dfa, Reading};
 pub use emit::{label, quote, to_hoa};
 pub use parse::*;
+
+/// Whether a text is HOA: after whitespace and comments, it starts with `HOA:`.
+pub fn is_hoa(text: &str) -> bool {
+    let mut rest = text.trim_start();
+    while let Some(r) = rest.strip_prefix("/*") {
+        rest = r.find("*/").map_or("", |e| &r[e + 2..]).trim_start();
+    }
+    rest.starts_with("HOA:")
+}

@@ -5,12 +5,11 @@ use std::io::Write;
 
 use tlc::artifact::Artifact;
 use tlc::automaton::{flatten, omega_difference, shortest_difference, Alphabet, Dfa};
-use tlc::hoa::{parse_hoa, resolve, to_dfa, Reading};
+use tlc::hoa::{is_hoa, parse_hoa, resolve, to_dfa, Reading};
 use tlc::logic::Atom;
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::{EquivArgs, SyntaxArg, SyntaxArgs};
-use crate::cmd::import::is_hoa;
 use crate::input::{is_artifact, read_source};
 use crate::Outcome;
 

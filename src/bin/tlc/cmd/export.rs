@@ -3,7 +3,6 @@
 use tlc::Result;
 
 use crate::args::{ExportArgs, LomapArgs, LomapFormatArg};
-use crate::cmd::dot::below;
 use crate::input::{artifact, write_output};
 use crate::Outcome;
 
@@ -11,16 +10,16 @@ pub fn hoa(args: &ExportArgs) -> Result<Outcome> {
     let art = artifact(&args.input, &args.set, args.bound.max_states)?;
     let tasks = match &args.task {
         Some(name) => vec![art.select_task(Some(name))?.index()],
-        None => below(&art, art.root.index()),
+        None => art.below(art.root.index()),
     };
     let mut text = String::new();
     for t in tasks {
         let task = &art.tasks[t];
-        let name = match &task.formula {
-            Some(f) => format!("{}: {f}", task.name),
-            None => format!("{} (flat composition)", task.name),
-        };
-        text.push_str(&tlc::hoa::to_hoa(&name, &task.automaton.automaton, &task.atom_names));
+        text.push_str(&tlc::hoa::to_hoa(
+            &task.title(),
+            &task.automaton.automaton,
+            &task.atom_names,
+        ));
     }
     write_output(&args.output, &text)?;
     Ok(Outcome::Yes)

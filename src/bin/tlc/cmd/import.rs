@@ -2,21 +2,12 @@
 
 use tlc::artifact::Artifact;
 use tlc::automaton::Automaton;
-use tlc::hoa::{parse_hoa, to_dfa};
+use tlc::hoa::{is_hoa, parse_hoa, to_dfa};
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::ImportArgs;
 use crate::input::{read_source, write_output};
 use crate::Outcome;
-
-/// Whether a text is HOA: after whitespace and comments, it starts with `HOA:`.
-pub fn is_hoa(text: &str) -> bool {
-    let mut rest = text.trim_start();
-    while let Some(r) = rest.strip_prefix("/*") {
-        rest = r.find("*/").map_or("", |e| &r[e + 2..]).trim_start();
-    }
-    rest.starts_with("HOA:")
-}
 
 pub fn run(args: &ImportArgs) -> Result<Outcome> {
     let source = read_source(&args.input)?;
