@@ -151,16 +151,8 @@ impl PyArtifact {
     fn below(&self, task: Option<&str>) -> PyResult<Vec<usize>> {
         Ok(match task {
             Some(_) => vec![self.task_index(task)?],
-            None => tlc::automaton::task_order(&self.inner.automata(), self.inner.root.index()),
+            None => self.inner.below(self.inner.root.index()),
         })
-    }
-
-    fn title(&self, t: usize) -> String {
-        let task = &self.inner.tasks[t];
-        match &task.formula {
-            Some(f) => format!("{}: {f}", task.name),
-            None => format!("{} (flat composition)", task.name),
-        }
     }
 
     fn pred_names(&self) -> Vec<String> {
@@ -170,10 +162,6 @@ impl PyArtifact {
             .map(|p| p.name.clone().unwrap_or_else(|| p.text(&|v| a.vars[v.index()].clone())))
             .collect()
     }
-}
-
-fn quote(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
 #[pymethods]
@@ -220,7 +208,7 @@ impl PyArtifact {
         let mut text = String::new();
         for t in self.below(task)? {
             let c = &self.inner.tasks[t];
-            text.push_str(&tlc::hoa::to_hoa(&self.title(t), &c.automaton.automaton, &c.atom_names));
+            text.push_str(&tlc::hoa::to_hoa(&c.title(), &c.automaton.automaton, &c.atom_names));
         }
         Ok(text)
     }
@@ -228,48 +216,7 @@ impl PyArtifact {
     /// Graphviz DOT (`tlc dot`): one cluster per task, accepting states doubled, the trap grey.
     #[pyo3(signature = (task=None))]
     fn to_dot(&self, task: Option<&str>) -> PyResult<String> {
-        let tasks = self.below(task)?;
-        let mut out = String::from("digraph tlc {\n  rankdir=LR;\n  node [shape=circle];\n");
-        for &t in &tasks {
-            let task = &self.inner.tasks[t];
-            let a = &task.automaton.automaton;
-            let title = self.title(t);
-            let indent = if tasks.len() > 1 { "    " } else { "  " };
-            if tasks.len() > 1 {
-                out.push_str(&format!("  subgraph cluster_{t} {{\n    label={};\n", quote(&title)));
-            } else {
-                out.push_str(&format!("  label={};\n  labelloc=t;\n", quote(&title)));
-            }
-            out.push_str(&format!(
-                "{indent}t{t}_start [shape=point, label=\"\"];\n{indent}t{t}_start -> t{t}_q0;\n"
-            ));
-            for q in 0..a.len() as u32 {
-                let mut attrs = vec![format!("label=\"{q}\"")];
-                if a.is_accepting(q) {
-                    attrs.push("shape=doublecircle".into());
-                }
-                if a.trap() == Some(q) {
-                    attrs.push(
-                        "style=filled, fillcolor=lightgrey, color=grey, fontcolor=grey40".into(),
-                    );
-                }
-                out.push_str(&format!("{indent}t{t}_q{q} [{}];\n", attrs.join(", ")));
-            }
-            for e in a.edges() {
-                let label = quote(&e.guard.text(&task.atom_names));
-                let grey =
-                    if a.trap() == Some(e.to) { ", color=grey, fontcolor=grey40" } else { "" };
-                out.push_str(&format!(
-                    "{indent}t{t}_q{} -> t{t}_q{} [label={label}{grey}];\n",
-                    e.from, e.to
-                ));
-            }
-            if tasks.len() > 1 {
-                out.push_str("  }\n");
-            }
-        }
-        out.push_str("}\n");
-        Ok(out)
+        Ok(tlc::dot::to_dot(&self.inner, &self.below(task)?))
     }
 
     /// Lomap's FSA (`tlc lomap`), for the task or the root: the YAML document Lomap's
@@ -414,14 +361,6 @@ fn compile_formula(formula: &str, max_states: Option<usize>, name: &str) -> PyRe
     Ok(PyArtifact::new(ok(Artifact::compile(&spec, &[], root, false, bound(max_states)))?))
 }
 
-fn is_hoa(text: &str) -> bool {
-    let mut rest = text.trim_start();
-    while let Some(r) = rest.strip_prefix("/*") {
-        rest = r.find("*/").map_or("", |e| &r[e + 2..]).trim_start();
-    }
-    rest.starts_with("HOA:")
-}
-
 fn reading(r: &str) -> PyResult<tlc::hoa::Reading> {
     Ok(match r {
         "auto" => tlc::hoa::Reading::Auto,
@@ -482,7 +421,7 @@ fn language(side: &Bound<'_, PyAny>) -> PyResult<(tlc::automaton::Dfa, Vec<Strin
         return Ok((t.automaton.automaton.dfa().clone(), t.atom_names.clone(), t.name.clone()));
     }
     if let Ok(text) = side.extract::<String>() {
-        if is_hoa(&text) {
+        if tlc::hoa::is_hoa(&text) {
             let parsed = ok(tlc::hoa::parse_hoa(&Source::new("<hoa>", text)))?;
             let aut = parsed.first().ok_or_else(|| usage("the HOA text holds no automaton"))?;
             let dfa = ok(tlc::hoa::to_dfa(aut, tlc::hoa::Reading::Finite, bound(None)))?;
@@ -1154,6 +1093,16 @@ impl ParticleMdp {
 struct ParticleVec {
     envs: Vec<Core<Particle>>,
     obs_size: usize,
+    /// The last step's actions (num_envs × 2), as f64.
+    actions: Vec<f64>,
+}
+
+/// An error unless `shape` is (n, 2).
+fn check_actions(shape: &[usize], n: usize) -> PyResult<()> {
+    if shape != [n, 2] {
+        return Err(usage(format!("actions of shape {shape:?}; the vector env needs ({n}, 2)")));
+    }
+    Ok(())
 }
 
 #[pymethods]
@@ -1178,24 +1127,26 @@ impl ParticleVec {
         if num_envs == 0 {
             return Err(usage("num_envs must be positive"));
         }
-        let envs = (0..num_envs)
-            .map(|_| {
-                particle_core(
-                    &artifact.inner,
-                    task,
-                    reward,
-                    gamma,
-                    w,
-                    rho_max,
-                    end_on_trap,
-                    horizon,
-                    one_hot,
-                    guidance,
-                )
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+        let first = particle_core(
+            &artifact.inner,
+            task,
+            reward,
+            gamma,
+            w,
+            rho_max,
+            end_on_trap,
+            horizon,
+            one_hot,
+            guidance,
+        )?;
+        // clones of one MDP share its dense guards: each is computed once for all the envs
+        let mut envs = Vec::with_capacity(num_envs);
+        for _ in 1..num_envs {
+            envs.push(Core::new(first.mdp.clone(), &artifact.inner, one_hot, guidance));
+        }
+        envs.push(first);
         let obs_size = envs[0].buf.len();
-        Ok(ParticleVec { envs, obs_size })
+        Ok(ParticleVec { envs, obs_size, actions: Vec::with_capacity(2 * num_envs) })
     }
 
     /// Resets every sub-environment, sub-environment i with seed `seeds[i]` (None: its
@@ -1222,13 +1173,13 @@ impl ParticleVec {
         PyArray1::from_vec(py, out).reshape([self.envs.len(), size])
     }
 
-    /// Steps every sub-environment on its row of `actions` (num_envs × 2): (observations,
-    /// rewards, terminated, truncated, success).
+    /// Steps every sub-environment on its row of `actions` (num_envs × 2, float32 or float64):
+    /// (observations, rewards, terminated, truncated, success).
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        actions: &Bound<'py, PyArray2<f64>>,
+        actions: &Bound<'py, PyAny>,
     ) -> PyResult<(
         Bound<'py, PyArray2<f32>>,
         Bound<'py, PyArray1<f64>>,
@@ -1237,45 +1188,68 @@ impl ParticleVec {
         Bound<'py, PyArray1<bool>>,
     )> {
         let n = self.envs.len();
-        if actions.shape() != [n, 2] {
-            return Err(usage(format!(
-                "actions of shape {:?}; the vector env needs ({n}, 2)",
-                actions.shape()
-            )));
+        // read once, under the GIL, into a buffer kept between steps
+        self.actions.clear();
+        if let Ok(a) = actions.cast::<PyArray2<f32>>() {
+            check_actions(a.shape(), n)?;
+            let a = a.readonly();
+            // as_slice is memory order, which is row order only for a C-contiguous array
+            match a.as_slice() {
+                Ok(s) if a.is_c_contiguous() => {
+                    self.actions.extend(s.iter().map(|&x| f64::from(x)))
+                }
+                _ => self.actions.extend(a.as_array().iter().map(|&x| f64::from(x))),
+            }
+        } else if let Ok(a) = actions.cast::<PyArray2<f64>>() {
+            check_actions(a.shape(), n)?;
+            let a = a.readonly();
+            match a.as_slice() {
+                Ok(s) if a.is_c_contiguous() => self.actions.extend_from_slice(s),
+                _ => self.actions.extend(a.as_array().iter().copied()),
+            }
+        } else {
+            return Err(usage("actions must be a float32 or float64 array of shape (num_envs, 2)"));
         }
-        // SAFETY: read once, under the GIL, and copied before the GIL is released.
-        let a: Vec<f64> = match unsafe { actions.as_slice() } {
-            Ok(s) => s.to_vec(),
-            Err(_) => actions.readonly().as_array().iter().copied().collect(),
+        let size = self.obs_size;
+        // The results are written in place into new arrays that nothing else sees yet.
+        let obs = PyArray2::<f32>::zeros(py, [n, size], false);
+        let rew = PyArray1::<f64>::zeros(py, n, false);
+        let (term, trunc, succ) = (
+            PyArray1::<bool>::zeros(py, n, false),
+            PyArray1::<bool>::zeros(py, n, false),
+            PyArray1::<bool>::zeros(py, n, false),
+        );
+        // SAFETY: the arrays were just created, are contiguous and are not shared with Python
+        // (nor with each other) until they are returned.
+        let (o, r, te, tr, su) = unsafe {
+            (
+                obs.as_slice_mut()?,
+                rew.as_slice_mut()?,
+                term.as_slice_mut()?,
+                trunc.as_slice_mut()?,
+                succ.as_slice_mut()?,
+            )
         };
-        let (envs, size) = (&mut self.envs, self.obs_size);
-        let (obs, rew, term, trunc, succ) = py.detach(|| {
-            let mut obs = Vec::with_capacity(n * size);
-            let (mut rew, mut term, mut trunc, mut succ) =
-                (vec![0.0; n], vec![false; n], vec![false; n], vec![false; n]);
-            for (i, e) in envs.iter_mut().enumerate() {
+        let (envs, a) = (&mut self.envs, &self.actions);
+        py.detach(|| {
+            for (i, (e, row)) in envs.iter_mut().zip(o.chunks_exact_mut(size)).enumerate() {
                 if e.done {
                     e.mdp.reset(&mut e.rng);
                     e.done = false;
                 } else {
                     let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
-                    rew[i] = t.reward;
-                    term[i] = t.end.terminated;
-                    trunc[i] = t.end.truncated;
-                    succ[i] = t.success;
+                    r[i] = t.reward;
+                    te[i] = t.end.terminated;
+                    tr[i] = t.end.truncated;
+                    su[i] = t.success;
                     e.done = t.end.terminated || t.end.truncated;
                 }
-                obs.extend(e.observe().iter().map(|&x| x as f32));
+                for (y, &x) in row.iter_mut().zip(e.observe()) {
+                    *y = x as f32;
+                }
             }
-            (obs, rew, term, trunc, succ)
         });
-        Ok((
-            PyArray1::from_vec(py, obs).reshape([n, size])?,
-            PyArray1::from_vec(py, rew),
-            PyArray1::from_vec(py, term),
-            PyArray1::from_vec(py, trunc),
-            PyArray1::from_vec(py, succ),
-        ))
+        Ok((obs, rew, term, trunc, succ))
     }
 
     /// The number of sub-environments.

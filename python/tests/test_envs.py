@@ -136,6 +136,30 @@ def test_vector_env_reset_seed_reproduces():
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
 
 
+def test_vector_env_reads_actions_of_any_float_layout():
+    # float32 (what the action space samples), float64, a strided view and a list step alike
+    rng = np.random.default_rng(3)
+    actions = rng.uniform(-1, 1, (120, 3, 2)).astype(np.float32)
+    layouts = [
+        lambda a: a,
+        lambda a: a.astype(np.float64),
+        lambda a: np.asfortranarray(a.astype(np.float64)),
+        lambda a: np.repeat(a, 2, axis=1)[:, ::2],
+        lambda a: a.tolist(),
+    ]
+    runs = []
+    for layout in layouts:
+        env = tlc.gym.make_vec("tlc/Particle-v0", num_envs=3, horizon=40)
+        out = [env.reset(seed=9)[0]]
+        for a in actions:
+            out.extend(env.step(layout(a))[:4])
+        runs.append(out)
+    for other in runs[1:]:
+        assert all(np.array_equal(x, y) for x, y in zip(runs[0], other))
+    with pytest.raises(ValueError):
+        env.step(np.zeros((2, 2), dtype=np.float32))
+
+
 def test_make_vec_passes_other_ids_to_gymnasium():
     env = tlc.gym.make_vec("tlc/Grid-v0", num_envs=2)
     obs, _ = env.reset(seed=0)

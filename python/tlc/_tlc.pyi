@@ -261,7 +261,7 @@ class ParticleVec:
     ) -> ParticleVec: ...
     def reset(self, seeds: List[Optional[int]]) -> npt.NDArray[np.float32]: ...
     def step(
-        self, actions: npt.NDArray[np.float64]
+        self, actions: Union[npt.NDArray[np.float32], npt.NDArray[np.float64]]
     ) -> Tuple[
         npt.NDArray[np.float32],
         npt.NDArray[np.float64],

@@ -209,6 +209,10 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         self._monitor = self._new_monitor()
 
 
+#: The action dtypes the Rust vector env reads as they are (any other is converted to float64).
+_FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
+
+
 class ParticleVectorEnv(VectorEnv):
     """``num_envs`` copies of ``tlc/Particle-v0`` stepped in Rust: one call per step for all
     sub-environments, on numpy arrays, with the GIL released.
@@ -272,6 +276,7 @@ class ParticleVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = render_mode
         self._ones = np.ones(self.num_envs, dtype=bool)
+        self._shape = (self.num_envs, 2)
 
     def reset(
         self,
@@ -290,7 +295,9 @@ class ParticleVectorEnv(VectorEnv):
         return self._vec.reset(seeds), {}
 
     def step(self, actions: Any):
-        a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 2)
+        a = actions
+        if not (type(a) is np.ndarray and a.dtype in _FLOATS and a.shape == self._shape):
+            a = np.asarray(a, dtype=np.float64).reshape(self._shape)
         obs, rewards, terminated, truncated, success = self._vec.step(a)
         return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
 
