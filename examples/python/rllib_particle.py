@@ -9,6 +9,12 @@ others, with this package installed in the same environment everywhere), run thi
 any of them with ``RAY_ADDRESS=auto`` (or ``--address auto``) and raise ``--env-runners``: each
 runner builds its own ParticleEnv from the keyword arguments (environments and artifacts
 pickle, so a spec or artifact can be passed in ``env_config``).
+
+The settings are tlc's PpoConfig (Table 1, as sb3_particle.py maps them), with RLlib's defaults
+that differ from it turned off: separate policy and value networks (RLlib shares the layers by
+default), ReLU (RLlib: tanh), a state-independent log-std (RLlib: a network output), no KL
+penalty (RLlib: kl_coeff 0.2) and no clip on the value loss (RLlib: 10, which on the paper's
+reward, whose trap step pays -3001, would stop the value network from learning the returns).
 """
 
 from __future__ import annotations
@@ -47,9 +53,16 @@ def main() -> None:
         .training(
             lr=1e-4, gamma=0.98, lambda_=0.98, clip_param=0.2, vf_loss_coeff=0.1,
             entropy_coeff=0.14, grad_clip=0.5, train_batch_size_per_learner=1500,
-            minibatch_size=64, num_epochs=10,
+            minibatch_size=64, num_epochs=10, use_kl_loss=False, vf_clip_param=float("inf"),
         )
-        .rl_module(model_config={"fcnet_hiddens": [300, 200, 100]})
+        .rl_module(
+            model_config={
+                "fcnet_hiddens": [300, 200, 100],
+                "fcnet_activation": "relu",
+                "vf_share_layers": False,
+                "free_log_std": True,
+            }
+        )
     )
     algo = config.build_algo()
     for i in range(args.iterations):
