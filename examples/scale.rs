@@ -9,7 +9,8 @@
 //! `(F a1 & F b1) | … | (F an & F bn)`, and random co-safe formulas over 16 and 32 atoms. tlc's
 //! time is the median of repeated in-process compilations (parse, translate, minimise, guards);
 //! the peers' is one process each, with a time limit. A family stops growing once a row of it
-//! takes longer than `--budget` seconds (default 20).
+//! takes longer than `--budget` seconds (default 20). `--tail` prints only the particle flat
+//! composition and the corpus throughput.
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -32,6 +33,11 @@ fn main() {
     let spot = std::env::var("SPOT_BIN").ok();
     let limit = Duration::from_secs_f64(budget.max(1.0));
 
+    if args.iter().any(|a| a == "--tail") {
+        particle_flat(root);
+        corpus(root);
+        return;
+    }
     println!("| family | n | states | edges | tlc (s) | ltlf2dfa+MONA (s) | Spot LTLf (s) |");
     println!("|---|---|---|---|---|---|---|");
     let families: Vec<Family> = vec![
