@@ -353,12 +353,12 @@ fn cover(f: &Letters, primes: &[Cube]) -> Vec<Cube> {
         covered = covered.or(&sets[best]);
         chosen.push(best);
     }
-    drop_redundant(chosen.into_iter().map(|i| primes[i]).collect(), atoms)
+    drop_redundant(chosen.into_iter().map(|i| primes[i]).collect())
 }
 
 /// Drops, from the last to the first, every cube that the others cover (the cubes before it,
 /// and those after it that were kept).
-fn drop_redundant(mut cubes: Vec<Cube>, _atoms: usize) -> Vec<Cube> {
+fn drop_redundant(mut cubes: Vec<Cube>) -> Vec<Cube> {
     let mut i = cubes.len();
     let mut rest = Vec::with_capacity(cubes.len());
     while i > 0 {
@@ -426,7 +426,6 @@ fn tautology(cubes: &[Cube]) -> bool {
 
 /// Minato and Morreale's irredundant sum of products of `f`, each cube widened to a prime.
 fn irredundant_primes(f: &Letters) -> Vec<Cube> {
-    let atoms = f.atoms();
     let (cubes, _) = isop(f, f);
     let primes = cubes
         .into_iter()
@@ -440,7 +439,7 @@ fn irredundant_primes(f: &Letters) -> Vec<Cube> {
             c
         })
         .collect();
-    drop_redundant(primes, atoms)
+    drop_redundant(primes)
 }
 
 /// An irredundant sum of products between `lower` and `upper`, and the function it computes.

@@ -296,27 +296,36 @@ impl Translator {
 
     /// A formula as a state: its Boolean structure over obligations.
     fn state_of(&mut self, f: &Formula) -> Result<Bdd> {
+        self.boolean(f, |t, g| {
+            let k = t.intern_formula(g)?;
+            Ok(t.obligation(k))
+        })
+    }
+
+    /// The Boolean structure of `f` (constants, `&`, `|`) over `leaf` of each other operand.
+    fn boolean(
+        &mut self,
+        f: &Formula,
+        leaf: fn(&mut Self, &Formula) -> Result<Bdd>,
+    ) -> Result<Bdd> {
         Ok(match f.node() {
             Node::True => self.constant(true),
             Node::False => self.constant(false),
             Node::And(fs) => {
                 let mut acc = self.constant(true);
                 for g in fs {
-                    acc = acc.and(&self.state_of(g)?);
+                    acc = acc.and(&self.boolean(g, leaf)?);
                 }
                 acc
             }
             Node::Or(fs) => {
                 let mut acc = self.constant(false);
                 for g in fs {
-                    acc = acc.or(&self.state_of(g)?);
+                    acc = acc.or(&self.boolean(g, leaf)?);
                 }
                 acc
             }
-            _ => {
-                let k = self.intern_formula(f)?;
-                self.obligation(k)
-            }
+            _ => leaf(self, f)?,
         })
     }
 
@@ -345,27 +354,9 @@ impl Translator {
 
     /// E(f) of a formula: prog(f, v) over the atoms and the next obligations.
     fn expand_formula(&mut self, f: &Formula) -> Result<Bdd> {
-        Ok(match f.node() {
-            Node::True => self.constant(true),
-            Node::False => self.constant(false),
-            Node::And(fs) => {
-                let mut acc = self.constant(true);
-                for g in fs {
-                    acc = acc.and(&self.expand_formula(g)?);
-                }
-                acc
-            }
-            Node::Or(fs) => {
-                let mut acc = self.constant(false);
-                for g in fs {
-                    acc = acc.or(&self.expand_formula(g)?);
-                }
-                acc
-            }
-            _ => {
-                let k = self.intern_formula(f)?;
-                self.expand(k)?
-            }
+        self.boolean(f, |t, g| {
+            let k = t.intern_formula(g)?;
+            t.expand(k)
         })
     }
 
