@@ -10,7 +10,7 @@
 //! time is the median of repeated in-process compilations (parse, translate, minimise, guards);
 //! the peers' is one process each, with a time limit. A family stops growing once a row of it
 //! takes longer than `--budget` seconds (default 20). `--tail` prints only the particle flat
-//! composition and the corpus throughput.
+//! composition and the corpus throughput; `--formula F` times one formula.
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -33,6 +33,14 @@ fn main() {
     let spot = std::env::var("SPOT_BIN").ok();
     let limit = Duration::from_secs_f64(budget.max(1.0));
 
+    if let Some(formula) = args.iter().position(|a| a == "--formula").and_then(|i| args.get(i + 1))
+    {
+        match time_tlc(formula) {
+            Some((secs, states, edges)) => println!("{states} states, {edges} edges: {secs:.6} s"),
+            None => println!("error"),
+        }
+        return;
+    }
     if args.iter().any(|a| a == "--tail") {
         particle_flat(root);
         corpus(root);

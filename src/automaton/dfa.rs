@@ -8,6 +8,7 @@ use std::collections::VecDeque;
 
 use rustc_hash::FxHashMap;
 
+use super::bdd::{Manager, FALSE};
 use super::letters::{Input, Letters};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
@@ -254,10 +255,14 @@ impl Dfa {
             }
             blocks.push(members);
         }
+        // the edges' letters as diagrams of one manager: unions are cached, equality is O(1)
+        let mut bdd = Manager::new();
+        let mut label: Vec<Vec<u32>> = vec![Vec::new(); n];
         let mut incoming: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
         for &s in reachable {
-            for (e, (t, _)) in self.out[s as usize].iter().enumerate() {
+            for (e, (t, l)) in self.out[s as usize].iter().enumerate() {
                 incoming[*t as usize].push((s, e as u32));
+                label[s as usize].push(l.to_manager(&mut bdd));
             }
         }
         // The automaton is complete, so the letters from any state into all states are every
@@ -274,23 +279,23 @@ impl Dfa {
         while let Some(splitter) = work.pop_front() {
             in_work[splitter as usize] = false;
             // the letters leading from each predecessor into the splitter
-            let mut into: FxHashMap<u32, Letters> = FxHashMap::default();
+            let mut into: FxHashMap<u32, u32> = FxHashMap::default();
             for &t in &blocks[splitter as usize] {
                 for &(s, e) in &incoming[t as usize] {
-                    let l = &self.out[s as usize][e as usize].1;
-                    into.entry(s).and_modify(|m| *m = m.or(l)).or_insert_with(|| l.clone());
+                    let l = label[s as usize][e as usize];
+                    let m = into.entry(s).or_insert(FALSE);
+                    *m = bdd.or(*m, l);
                 }
             }
             // group the predecessors by block, then by their letters
-            let mut touched: FxHashMap<u32, FxHashMap<Letters, Vec<u32>>> = FxHashMap::default();
+            let mut touched: FxHashMap<u32, FxHashMap<u32, Vec<u32>>> = FxHashMap::default();
             let mut sources: Vec<u32> = into.keys().copied().collect();
             sources.sort_unstable();
             for s in sources {
                 let l = into.remove(&s).expect("a key");
                 touched.entry(block_of[s as usize]).or_default().entry(l).or_default().push(s);
             }
-            let mut touched: Vec<(u32, FxHashMap<Letters, Vec<u32>>)> =
-                touched.into_iter().collect();
+            let mut touched: Vec<(u32, FxHashMap<u32, Vec<u32>>)> = touched.into_iter().collect();
             touched.sort_unstable_by_key(|(b, _)| *b);
             for (b, groups) in touched {
                 let size = blocks[b as usize].len();

@@ -12,9 +12,10 @@
 //! taken on the diagram, so nothing is enumerated. A function with more than [`MAX_PRIMES`]
 //! primes gets Minato and Morreale's irredundant cover instead, each cube widened to a prime.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
-use super::letters::{sub_diagram, Letters};
+use super::bdd::{Manager, FALSE, TRUE};
+use super::letters::Letters;
 
 /// The most prime implicants enumerated for one guard before the cover falls back to
 /// Minato–Morreale's irredundant sum of products.
@@ -123,24 +124,9 @@ impl Guard {
     }
 
     /// The irredundant sum of prime implicants of `letters` (see the module documentation).
+    /// For many sets over the same atoms, [`Guards`] shares the work.
     pub fn from_letters(letters: &Letters) -> Guard {
-        if letters.is_empty() {
-            return Guard { cubes: Vec::new() };
-        }
-        if let Some((care, value)) = letters.as_cube() {
-            return Guard { cubes: vec![Cube::new(care, value)] };
-        }
-        let mut memo = HashMap::new();
-        let mut cubes = match primes(letters, &mut memo) {
-            Some(primes) => {
-                let mut primes = primes.to_vec();
-                primes.sort_by_cached_key(|c| c.sort_key());
-                cover(letters, &primes)
-            }
-            None => irredundant_primes(letters),
-        };
-        cubes.sort_by_cached_key(|c| c.sort_key());
-        Guard { cubes }
+        Guards::new(letters.atoms()).guard(letters)
     }
 
     /// The letters over `atoms` atoms that satisfy the guard.
@@ -251,109 +237,189 @@ impl GuardSyntax {
     };
 }
 
-/// The top variable of a non-constant set and its two cofactors.
-fn split(f: &Letters) -> (usize, Letters, Letters) {
-    let bdd = f.bdd();
-    let root = bdd.root_pointer();
-    let n = bdd.num_vars();
-    let lo = Letters::from_bdd(sub_diagram(bdd, bdd.low_link_of(root), n));
-    let hi = Letters::from_bdd(sub_diagram(bdd, bdd.high_link_of(root), n));
-    (bdd.var_of(root).to_index(), lo, hi)
-}
-
-/// The cofactors of `f` on variable `x` (both `f` when `f` does not branch on `x` at its root,
-/// which is the case whenever `x` is above its root).
-fn cofactors(f: &Letters, x: usize) -> (Letters, Letters) {
-    match top(f) {
-        Some(v) if v == x => {
-            let (_, lo, hi) = split(f);
-            (lo, hi)
-        }
-        _ => (f.clone(), f.clone()),
-    }
-}
-
-fn top(f: &Letters) -> Option<usize> {
-    let bdd = f.bdd();
-    let root = bdd.root_pointer();
-    (!root.is_terminal()).then(|| bdd.var_of(root).to_index())
-}
-
 type Primes = std::rc::Rc<Vec<Cube>>;
 
-/// All prime implicants of `f`, or `None` past [`MAX_PRIMES`].
-fn primes(f: &Letters, memo: &mut HashMap<Letters, Option<Primes>>) -> Option<Primes> {
-    if f.is_empty() {
-        return Some(Primes::default());
+/// Guards of many letter sets over the same atoms: the sets' diagrams share one
+/// [`Manager`], and the prime implicants of every sub-function met are kept, so the guards of an
+/// automaton's edges share their work.
+pub struct Guards {
+    atoms: u32,
+    bdd: Manager,
+    primes: FxHashMap<u32, Option<Primes>>,
+}
+
+impl Guards {
+    /// Guards over `atoms` atoms.
+    pub fn new(atoms: usize) -> Guards {
+        Guards { atoms: atoms as u32, bdd: Manager::new(), primes: FxHashMap::default() }
     }
-    if f.is_all() {
-        return Some(Primes::new(vec![Cube::top()]));
+
+    /// The guard of `letters` (over the atoms given to [`new`](Self::new)): the same as
+    /// [`Guard::from_letters`].
+    pub fn guard(&mut self, letters: &Letters) -> Guard {
+        debug_assert_eq!(letters.atoms(), self.atoms as usize);
+        if letters.is_empty() {
+            return Guard { cubes: Vec::new() };
+        }
+        if let Some((care, value)) = letters.as_cube() {
+            return Guard { cubes: vec![Cube::new(care, value)] };
+        }
+        let f = letters.to_manager(&mut self.bdd);
+        let mut cubes = match self.primes(f) {
+            Some(primes) => {
+                let mut primes = primes.to_vec();
+                primes.sort_by_cached_key(|c| c.sort_key());
+                self.cover(f, &primes)
+            }
+            None => self.irredundant_primes(f),
+        };
+        cubes.sort_by_cached_key(|c| c.sort_key());
+        Guard { cubes }
     }
-    if let Some(p) = memo.get(f) {
-        return p.clone();
-    }
-    let (x, f0, f1) = split(f);
-    let result = (|| {
-        let both = primes(&f0.and(&f1), memo)?;
-        let mut out: Vec<Cube> = both.to_vec();
-        for (cofactor, other, value) in [(&f0, &f1, 0u64), (&f1, &f0, 1u64)] {
-            for p in primes(cofactor, memo)?.iter() {
-                if !other.contains_cube(p.care, p.value) {
-                    out.push(Cube::new(p.care | 1 << x, p.value | value << x));
+
+    /// All prime implicants of `f`, or `None` past [`MAX_PRIMES`].
+    fn primes(&mut self, f: u32) -> Option<Primes> {
+        if f == FALSE {
+            return Some(Primes::default());
+        }
+        if f == TRUE {
+            return Some(Primes::new(vec![Cube::top()]));
+        }
+        if let Some(p) = self.primes.get(&f) {
+            return p.clone();
+        }
+        let (x, f0, f1) = (self.bdd.var(f), self.bdd.low(f), self.bdd.high(f));
+        let result = (|| {
+            let both = self.bdd.and(f0, f1);
+            let both = self.primes(both)?;
+            let mut out: Vec<Cube> = both.to_vec();
+            for (cofactor, other, value) in [(f0, f1, 0u64), (f1, f0, 1u64)] {
+                for p in self.primes(cofactor)?.iter() {
+                    if !self.bdd.contains_cube(other, p.care, p.value) {
+                        out.push(Cube::new(p.care | 1 << x, p.value | value << x));
+                    }
+                }
+                if out.len() > MAX_PRIMES {
+                    return None;
                 }
             }
-            if out.len() > MAX_PRIMES {
-                return None;
-            }
+            Some(Primes::new(out))
+        })();
+        self.primes.insert(f, result.clone());
+        result
+    }
+
+    /// The unions of all but one of `sets`, for each one.
+    fn unions_of_others(&mut self, sets: &[u32]) -> Vec<u32> {
+        let mut before = vec![FALSE];
+        for &s in sets {
+            let last = self.bdd.or(*before.last().expect("starts with one"), s);
+            before.push(last);
         }
-        Some(Primes::new(out))
-    })();
-    memo.insert(f.clone(), result.clone());
-    result
-}
-
-/// The unions of all but one of `sets`, for each one.
-fn unions_of_others(sets: &[Letters], atoms: usize) -> Vec<Letters> {
-    let mut before = vec![Letters::none(atoms)];
-    for s in sets {
-        let last = before.last().expect("starts with one").or(s);
-        before.push(last);
+        let mut after = FALSE;
+        let mut out = vec![FALSE; sets.len()];
+        for i in (0..sets.len()).rev() {
+            out[i] = self.bdd.or(before[i], after);
+            after = self.bdd.or(after, sets[i]);
+        }
+        out
     }
-    let mut after = Letters::none(atoms);
-    let mut out = vec![Letters::none(atoms); sets.len()];
-    for i in (0..sets.len()).rev() {
-        out[i] = before[i].or(&after);
-        after = after.or(&sets[i]);
-    }
-    out
-}
 
-/// An irredundant cover of `f` by `primes` (see the module documentation).
-fn cover(f: &Letters, primes: &[Cube]) -> Vec<Cube> {
-    let atoms = f.atoms();
-    let sets: Vec<Letters> = primes.iter().map(|p| p.letters(atoms)).collect();
-    let others = unions_of_others(&sets, atoms);
-    let mut essential: Vec<(u64, usize)> = (0..primes.len())
-        .filter_map(|i| sets[i].minus(&others[i]).min_letter().map(|l| (l, i)))
-        .collect();
-    essential.sort_unstable();
-    let mut chosen: Vec<usize> = essential.into_iter().map(|(_, i)| i).collect();
-    let mut covered = chosen.iter().fold(Letters::none(atoms), |acc, &i| acc.or(&sets[i]));
-    while !f.is_subset(&covered) {
-        let best = (0..primes.len())
-            .filter(|i| !chosen.contains(i))
-            .map(|i| (sets[i].minus(&covered).count(), i))
-            .max_by(|&(ga, a), &(gb, b)| {
-                ga.cmp(&gb)
-                    .then(primes[b].care.count_ones().cmp(&primes[a].care.count_ones()))
-                    .then(b.cmp(&a))
+    /// An irredundant cover of `f` by `primes` (see the module documentation).
+    fn cover(&mut self, f: u32, primes: &[Cube]) -> Vec<Cube> {
+        let sets: Vec<u32> = primes.iter().map(|p| self.bdd.cube(p.care, p.value)).collect();
+        let others = self.unions_of_others(&sets);
+        let mut essential: Vec<(u64, usize)> = (0..primes.len())
+            .filter_map(|i| {
+                let alone = self.bdd.and_not(sets[i], others[i]);
+                self.bdd.min_letter(alone).map(|l| (l, i))
             })
-            .expect("primes cover every letter")
-            .1;
-        covered = covered.or(&sets[best]);
-        chosen.push(best);
+            .collect();
+        essential.sort_unstable();
+        let mut chosen: Vec<usize> = essential.into_iter().map(|(_, i)| i).collect();
+        let mut covered = FALSE;
+        for &i in &chosen {
+            covered = self.bdd.or(covered, sets[i]);
+        }
+        while self.bdd.and_not(f, covered) != FALSE {
+            let mut best: Option<(u128, usize)> = None;
+            for i in (0..primes.len()).filter(|i| !chosen.contains(i)) {
+                let gain = self.bdd.and_not(sets[i], covered);
+                let gain = self.bdd.count(gain, self.atoms);
+                // most letters gained, then fewer literals, then the earlier prime
+                let better = match best {
+                    None => true,
+                    Some((g, b)) => gain
+                        .cmp(&g)
+                        .then(primes[b].care.count_ones().cmp(&primes[i].care.count_ones()))
+                        .then(b.cmp(&i))
+                        .is_gt(),
+                };
+                if better {
+                    best = Some((gain, i));
+                }
+            }
+            let best = best.expect("primes cover every letter").1;
+            covered = self.bdd.or(covered, sets[best]);
+            chosen.push(best);
+        }
+        drop_redundant(chosen.into_iter().map(|i| primes[i]).collect())
     }
-    drop_redundant(chosen.into_iter().map(|i| primes[i]).collect())
+
+    /// Minato and Morreale's irredundant sum of products of `f`, each cube widened to a prime.
+    fn irredundant_primes(&mut self, f: u32) -> Vec<Cube> {
+        let (cubes, _) = self.isop(f, f);
+        let primes = cubes
+            .into_iter()
+            .map(|mut c| {
+                for (i, _) in c.literals() {
+                    let wider = Cube::new(c.care & !(1 << i), c.value);
+                    if self.bdd.contains_cube(f, wider.care, wider.value) {
+                        c = wider;
+                    }
+                }
+                c
+            })
+            .collect();
+        drop_redundant(primes)
+    }
+
+    /// An irredundant sum of products between `lower` and `upper`, and the function it
+    /// computes.
+    fn isop(&mut self, lower: u32, upper: u32) -> (Vec<Cube>, u32) {
+        if lower == FALSE {
+            return (Vec::new(), FALSE);
+        }
+        if upper == TRUE {
+            return (vec![Cube::top()], TRUE);
+        }
+        let x = self.bdd.var(lower).min(self.bdd.var(upper));
+        let cofactors = |m: &Manager, f: u32| {
+            if m.var(f) == x {
+                (m.low(f), m.high(f))
+            } else {
+                (f, f)
+            }
+        };
+        let (l0, l1) = cofactors(&self.bdd, lower);
+        let (u0, u1) = cofactors(&self.bdd, upper);
+        let below0 = self.bdd.and_not(l0, u1);
+        let (c0, f0) = self.isop(below0, u0);
+        let below1 = self.bdd.and_not(l1, u0);
+        let (c1, f1) = self.isop(below1, u1);
+        let rest0 = self.bdd.and_not(l0, f0);
+        let rest1 = self.bdd.and_not(l1, f1);
+        let rest = self.bdd.or(rest0, rest1);
+        let both = self.bdd.and(u0, u1);
+        let (cs, fs) = self.isop(rest, both);
+        let split = self.bdd.mk(x, f0, f1);
+        let computed = self.bdd.or(split, fs);
+        let mut cubes: Vec<Cube> =
+            c0.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value)).collect();
+        cubes.extend(c1.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value | 1 << x)));
+        cubes.extend(cs);
+        (cubes, computed)
+    }
 }
 
 /// Drops, from the last to the first, every cube that the others cover (the cubes before it,
@@ -422,52 +488,6 @@ fn tautology(cubes: &[Cube]) -> bool {
             .collect();
         tautology(&half)
     })
-}
-
-/// Minato and Morreale's irredundant sum of products of `f`, each cube widened to a prime.
-fn irredundant_primes(f: &Letters) -> Vec<Cube> {
-    let (cubes, _) = isop(f, f);
-    let primes = cubes
-        .into_iter()
-        .map(|mut c| {
-            for (i, _) in c.literals() {
-                let wider = Cube::new(c.care & !(1 << i), c.value);
-                if f.contains_cube(wider.care, wider.value) {
-                    c = wider;
-                }
-            }
-            c
-        })
-        .collect();
-    drop_redundant(primes)
-}
-
-/// An irredundant sum of products between `lower` and `upper`, and the function it computes.
-fn isop(lower: &Letters, upper: &Letters) -> (Vec<Cube>, Letters) {
-    let atoms = lower.atoms();
-    if lower.is_empty() {
-        return (Vec::new(), Letters::none(atoms));
-    }
-    if upper.is_all() {
-        return (vec![Cube::top()], Letters::all(atoms));
-    }
-    let x = match (top(lower), top(upper)) {
-        (Some(a), Some(b)) => a.min(b),
-        (a, b) => a.or(b).expect("not both constant"),
-    };
-    let (l0, l1) = cofactors(lower, x);
-    let (u0, u1) = cofactors(upper, x);
-    let (c0, f0) = isop(&l0.minus(&u1), &u0);
-    let (c1, f1) = isop(&l1.minus(&u0), &u1);
-    let rest = l0.minus(&f0).or(&l1.minus(&f1));
-    let (cs, fs) = isop(&rest, &u0.and(&u1));
-    let xl = Letters::literal(atoms, x, true);
-    let computed = xl.not().and(&f0).or(&xl.and(&f1)).or(&fs);
-    let mut cubes: Vec<Cube> =
-        c0.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value)).collect();
-    cubes.extend(c1.into_iter().map(|c| Cube::new(c.care | 1 << x, c.value | 1 << x)));
-    cubes.extend(cs);
-    (cubes, computed)
 }
 
 #[cfg(test)]

@@ -269,14 +269,21 @@ impl Letters {
         image.pop().expect("a diagram has a root")
     }
 
-    /// The diagram.
-    pub(crate) fn bdd(&self) -> &Bdd {
-        &self.0
-    }
-
-    /// A set from a diagram over `atoms` variables.
-    pub(crate) fn from_bdd(bdd: Bdd) -> Letters {
-        Letters(bdd)
+    /// The set as a diagram of `manager` (atom i its variable i).
+    pub(crate) fn to_manager(&self, manager: &mut super::bdd::Manager) -> u32 {
+        let bdd = &self.0;
+        let mut image: Vec<u32> = Vec::with_capacity(bdd.size());
+        for p in bdd.pointers() {
+            let node = if p.is_terminal() {
+                u32::from(p.is_one())
+            } else {
+                let lo = image[bdd.low_link_of(p).to_index()];
+                let hi = image[bdd.high_link_of(p).to_index()];
+                manager.mk(bdd.var_of(p).to_index() as u32, lo, hi)
+            };
+            image.push(node);
+        }
+        *image.last().expect("a root")
     }
 }
 
@@ -326,16 +333,14 @@ impl Builder {
     }
 }
 
-/// The sub-diagram of `bdd` rooted at `root`, laid out canonically, over `num_vars` variables.
-pub(crate) fn sub_diagram(bdd: &Bdd, root: BddPointer, num_vars: u16) -> Bdd {
-    copy_canonical(num_vars, root.to_index() as u32, FxHashMap::default(), |p| {
-        let p = BddPointer::from_index(p as usize);
-        (
-            bdd.var_of(p).to_index() as u16,
-            bdd.low_link_of(p).to_index() as u32,
-            bdd.high_link_of(p).to_index() as u32,
-        )
-    })
+/// The set over `atoms` atoms of a diagram given node by node: `node(p)` is `(var, low, high)`
+/// of node `p` (0 and 1 are the terminals, every variable below `atoms`).
+pub(crate) fn from_nodes(
+    atoms: usize,
+    root: u32,
+    node: impl Fn(u32) -> (u16, u32, u32),
+) -> Letters {
+    Letters(copy_canonical(vars(atoms), root, FxHashMap::default(), node))
 }
 
 /// Where [`copy_canonical`] keeps the new index of each node it has copied.

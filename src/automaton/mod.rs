@@ -6,6 +6,7 @@
 //! the counts of `tlc stats`, and D^q. [`compile_task`] and [`compile_flat`] do this for a
 //! task of a spec, the latter composing a hierarchy into one DFA over predicates.
 
+mod bdd;
 mod dfa;
 mod guard;
 mod letters;
@@ -14,7 +15,7 @@ mod run;
 mod translate;
 
 pub use dfa::{compose, too_many_states, Component, Dfa, Nfa, Successors, Wire};
-pub use guard::{Cube, Guard, GuardSyntax, MAX_PRIMES};
+pub use guard::{Cube, Guard, GuardSyntax, Guards, MAX_PRIMES};
 pub use letters::{Input, Letters};
 pub use limits::{set_deadline, Limits};
 pub use run::{omega_difference, shortest_difference, task_order, Alphabet, Lasso, Monitor};
@@ -73,9 +74,10 @@ impl Automaton {
     pub fn new(dfa: &Dfa) -> Automaton {
         let dfa = dfa.minimize();
         let mut edges = Vec::with_capacity(dfa.edge_count());
+        let mut guards = Guards::new(dfa.atoms());
         for s in 0..dfa.len() as u32 {
             for (to, letters) in dfa.edges(s) {
-                edges.push(Edge { from: s, to: *to, guard: Guard::from_letters(letters) });
+                edges.push(Edge { from: s, to: *to, guard: guards.guard(letters) });
             }
         }
         Automaton::assemble(dfa, edges)

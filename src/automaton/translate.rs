@@ -33,20 +33,24 @@
 //! accepted exactly when the state after its last letter is `true`; `true` is absorbing and
 //! `false` is the trap. `exists` next to another obligation is dropped (that one needs the
 //! next position anyway). The result is minimised afterwards.
+//!
+//! All diagrams of a translation share one [`Manager`](super::bdd::Manager), so a state is a
+//! node id, equal states are equal ids, and sub-diagrams shared between states are expanded
+//! once.
 
 use std::collections::HashMap;
 
-use biodivine_lib_bdd::{Bdd, BddPointer, BddVariable};
 use rustc_hash::FxHashMap;
 
+use super::bdd::{Manager, FALSE, TRUE};
 use super::dfa::Dfa;
-use super::letters::{sub_diagram, Builder, Letters, ONE, ZERO};
+use super::letters::{self, Letters};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, Formula, Node};
 
 /// The most BDD variables of a translation (atoms and obligations together).
-const MAX_VARIABLES: u16 = u16::MAX - 2;
+const MAX_VARIABLES: usize = u16::MAX as usize - 2;
 
 /// Implications are looked for between the first this many obligations (each new one is
 /// compared with those before it).
@@ -57,16 +61,17 @@ const MAX_IMPLICATION_CHECKS: usize = 2000;
 pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<Dfa> {
     let mut t = Translator::new(atoms);
     let initial = t.state_of(formula)?;
-    let mut ids: FxHashMap<Bdd, u32> = FxHashMap::default();
-    let mut states = vec![initial.clone()];
+    let mut ids: FxHashMap<u32, u32> = FxHashMap::default();
+    let mut states = vec![initial];
     ids.insert(initial, 0);
+    let mut letters: FxHashMap<u32, Letters> = FxHashMap::default();
     let mut out = Vec::new();
     let mut i = 0;
     while i < states.len() {
         limits.check(states.len(), states.len() - i)?;
-        let expansion = t.expand_state(&states[i].clone())?;
+        let expansion = t.expand_state(states[i])?;
         let mut edges = Vec::new();
-        for (letters, next) in t.classes(&expansion) {
+        for (class, next) in t.classes(expansion) {
             let next = t.simplify(next);
             let next = t.drop_exists(next);
             let id = match ids.get(&next) {
@@ -74,17 +79,18 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
                 None => {
                     limits.check_states(states.len() + 1)?;
                     let id = states.len() as u32;
-                    ids.insert(next.clone(), id);
+                    ids.insert(next, id);
                     states.push(next);
                     id
                 }
             };
-            edges.push((id, letters));
+            let class = letters.entry(class).or_insert_with(|| t.letters(class)).clone();
+            edges.push((id, class));
         }
         out.push(edges);
         i += 1;
     }
-    let accepting = states.iter().map(Bdd::is_true).collect();
+    let accepting = states.iter().map(|&s| s == TRUE).collect();
     Ok(Dfa::new(atoms.len(), out, accepting))
 }
 
@@ -94,15 +100,20 @@ enum Obligation {
     /// A literal or temporal formula (or `exists`).
     Formula(Formula),
     /// `window(r, b)`, r a state.
-    Window(Bdd, Formula),
+    Window(u32, Formula),
 }
 
 struct Translator {
     atoms: usize,
     bit: HashMap<Atom, usize>,
+    bdd: Manager,
     obligations: Vec<Obligation>,
     ids: FxHashMap<Obligation, u32>,
-    expansions: Vec<Option<Bdd>>,
+    expansions: Vec<Option<u32>>,
+    /// Each state node's expansion, for the nodes of states expanded so far.
+    state_expansions: FxHashMap<u32, u32>,
+    /// Each state's simplified form.
+    simplified: FxHashMap<u32, u32>,
     exists: u32,
     /// Each obligation's direct implications (obligations it implies), by syntactic rules.
     implies: Vec<Vec<u32>>,
@@ -120,9 +131,12 @@ impl Translator {
         let mut t = Translator {
             atoms: atoms.len(),
             bit: atoms.iter().enumerate().map(|(i, &a)| (a, i)).collect(),
+            bdd: Manager::new(),
             obligations: Vec::new(),
             ids: FxHashMap::default(),
             expansions: Vec::new(),
+            state_expansions: FxHashMap::default(),
+            simplified: FxHashMap::default(),
             exists: 0,
             implies: Vec::new(),
             implication_memo: FxHashMap::default(),
@@ -138,12 +152,12 @@ impl Translator {
             return Ok(k);
         }
         let k = self.obligations.len() as u32;
-        if self.atoms + k as usize >= MAX_VARIABLES as usize {
+        if self.atoms + k as usize >= MAX_VARIABLES {
             return Err(Error::new(
                 ErrorKind::TooLarge,
                 format!(
                     "the formula needs more than {} obligations to translate",
-                    MAX_VARIABLES as usize - self.atoms
+                    MAX_VARIABLES - self.atoms
                 ),
             )
             .with_help("split the task into smaller tasks"));
@@ -226,76 +240,87 @@ impl Translator {
     /// once o fails), until neither applies. On the assignments real trajectories give (where an
     /// obligation holds, all it implies holds too) nothing changes, so the result means the
     /// same: `F (a & F b) | F b` becomes `F b`, `a U (b U c) | b U c` becomes `a U (b U c)`.
-    fn simplify(&self, mut state: Bdd) -> Bdd {
+    fn simplify(&mut self, state: u32) -> u32 {
+        if let Some(&s) = self.simplified.get(&state) {
+            return s;
+        }
+        let mut s = state;
         'again: loop {
-            let mut support: Vec<u32> = state
-                .support_set()
-                .into_iter()
-                .map(|v| (v.to_index() - self.atoms) as u32)
-                .collect();
+            let support: Vec<u32> =
+                self.bdd.support(s).into_iter().map(|v| v - self.atoms as u32).collect();
             if support.len() < 2 {
-                return state;
+                break;
             }
-            support.sort_unstable();
             for &a in &support {
-                for &b in &self.implies[a as usize] {
+                for i in 0..self.implies[a as usize].len() {
+                    let b = self.implies[a as usize][i];
                     if support.binary_search(&b).is_err() {
                         continue;
                     }
                     let (va, vb) = (self.var(a), self.var(b));
-                    let s01 = restrict(&state, &[(va, false), (vb, true)]);
-                    if restrict(&state, &[(va, true), (vb, true)]) == s01 {
-                        state = restrict(&state, &[(va, false)]);
+                    // the pairs sorted by variable, as `restrict` wants them
+                    let pair = |x: bool, y: bool| {
+                        if va < vb {
+                            [(va, x), (vb, y)]
+                        } else {
+                            [(vb, y), (va, x)]
+                        }
+                    };
+                    let s01 = self.bdd.restrict(s, &pair(false, true));
+                    if self.bdd.restrict(s, &pair(true, true)) == s01 {
+                        s = self.bdd.restrict(s, &[(va, false)]);
                         continue 'again;
                     }
-                    if restrict(&state, &[(va, false), (vb, false)]) == s01 {
-                        state = restrict(&state, &[(vb, true)]);
+                    if self.bdd.restrict(s, &pair(false, false)) == s01 {
+                        s = self.bdd.restrict(s, &[(vb, true)]);
                         continue 'again;
                     }
                 }
             }
-            return state;
+            break;
         }
+        self.simplified.insert(state, s);
+        s
     }
 
     /// The BDD variable of obligation k.
-    fn var(&self, k: u32) -> BddVariable {
-        BddVariable::from_index(self.atoms + k as usize)
+    fn var(&self, k: u32) -> u32 {
+        (self.atoms + k as usize) as u32
     }
 
-    /// An expansion whose successor states are each [simplified](Self::simplify).
-    fn simplify_successors(&self, expansion: Bdd) -> Bdd {
-        let classes = self.classes(&expansion);
-        let mut changed = false;
-        let mut acc = self.constant(false);
-        for (class, next) in classes {
-            let simple = self.simplify(next.clone());
-            changed |= simple != next;
-            acc = acc.or(&self.in_universe(&class).and(&simple));
+    /// An expansion whose successor states are each [simplified](Self::simplify): the
+    /// atoms' part of the diagram rebuilt over the simplified cuts, in one pass.
+    fn simplify_successors(&mut self, expansion: u32) -> u32 {
+        let n = self.atoms as u32;
+        let mut image: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut stack = vec![(expansion, false)];
+        while let Some((p, expanded)) = stack.pop() {
+            if image.contains_key(&p) {
+                continue;
+            }
+            let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
+            if var >= n {
+                let simple = self.simplify(p);
+                image.insert(p, simple);
+            } else if expanded {
+                let node = self.bdd.mk(var, image[&low], image[&high]);
+                image.insert(p, node);
+            } else {
+                stack.push((p, true));
+                stack.push((low, false));
+                stack.push((high, false));
+            }
         }
-        if changed {
-            acc
-        } else {
-            expansion
-        }
+        image[&expansion]
     }
 
-    fn literal(&self, var: usize, positive: bool) -> Bdd {
-        let mut b = Builder::new(MAX_VARIABLES);
-        let root = if positive { b.mk(var as u16, ZERO, ONE) } else { b.mk(var as u16, ONE, ZERO) };
-        b.finish(root)
-    }
-
-    fn constant(&self, value: bool) -> Bdd {
-        Builder::new(MAX_VARIABLES).finish(if value { ONE } else { ZERO })
-    }
-
-    fn obligation(&self, k: u32) -> Bdd {
-        self.literal(self.atoms + k as usize, true)
+    fn obligation(&mut self, k: u32) -> u32 {
+        let v = self.var(k);
+        self.bdd.literal(v, true)
     }
 
     /// A formula as a state: its Boolean structure over obligations.
-    fn state_of(&mut self, f: &Formula) -> Result<Bdd> {
+    fn state_of(&mut self, f: &Formula) -> Result<u32> {
         self.boolean(f, |t, g| {
             let k = t.intern_formula(g)?;
             Ok(t.obligation(k))
@@ -306,22 +331,24 @@ impl Translator {
     fn boolean(
         &mut self,
         f: &Formula,
-        leaf: fn(&mut Self, &Formula) -> Result<Bdd>,
-    ) -> Result<Bdd> {
+        leaf: fn(&mut Self, &Formula) -> Result<u32>,
+    ) -> Result<u32> {
         Ok(match f.node() {
-            Node::True => self.constant(true),
-            Node::False => self.constant(false),
+            Node::True => TRUE,
+            Node::False => FALSE,
             Node::And(fs) => {
-                let mut acc = self.constant(true);
+                let mut acc = TRUE;
                 for g in fs {
-                    acc = acc.and(&self.boolean(g, leaf)?);
+                    let g = self.boolean(g, leaf)?;
+                    acc = self.bdd.and(acc, g);
                 }
                 acc
             }
             Node::Or(fs) => {
-                let mut acc = self.constant(false);
+                let mut acc = FALSE;
                 for g in fs {
-                    acc = acc.or(&self.boolean(g, leaf)?);
+                    let g = self.boolean(g, leaf)?;
+                    acc = self.bdd.or(acc, g);
                 }
                 acc
             }
@@ -345,7 +372,7 @@ impl Translator {
     }
 
     /// What a formula must meet from the next position on: `exists` for `true`.
-    fn later(&mut self, f: &Formula) -> Result<Bdd> {
+    fn later(&mut self, f: &Formula) -> Result<u32> {
         match f.node() {
             Node::True => Ok(self.obligation(self.exists)),
             _ => self.state_of(f),
@@ -353,7 +380,7 @@ impl Translator {
     }
 
     /// E(f) of a formula: prog(f, v) over the atoms and the next obligations.
-    fn expand_formula(&mut self, f: &Formula) -> Result<Bdd> {
+    fn expand_formula(&mut self, f: &Formula) -> Result<u32> {
         self.boolean(f, |t, g| {
             let k = t.intern_formula(g)?;
             t.expand(k)
@@ -361,48 +388,54 @@ impl Translator {
     }
 
     /// E(o) of obligation `k`, computed once.
-    fn expand(&mut self, k: u32) -> Result<Bdd> {
-        if let Some(e) = &self.expansions[k as usize] {
-            return Ok(e.clone());
+    fn expand(&mut self, k: u32) -> Result<u32> {
+        if let Some(e) = self.expansions[k as usize] {
+            return Ok(e);
         }
         let itself = self.obligation(k);
         let e = match self.obligations[k as usize].clone() {
             Obligation::Window(r, b) => {
-                let rest = self.expand_state(&r)?;
+                let rest = self.expand_state(r)?;
                 let closes = self.expand_formula(&b)?;
-                let mut acc = self.constant(false);
-                for (class, next) in self.classes(&rest) {
-                    let class = self.in_universe(&class);
-                    let mut leaf =
-                        if next.is_true() { closes.clone() } else { self.constant(false) };
-                    if !next.is_false() {
+                let mut acc = FALSE;
+                for (class, next) in self.classes(rest) {
+                    let mut leaf = if next == TRUE { closes } else { FALSE };
+                    if next != FALSE {
                         let w = self.intern(Obligation::Window(next, b.clone()))?;
-                        leaf = leaf.or(&self.obligation(w));
+                        let w = self.obligation(w);
+                        leaf = self.bdd.or(leaf, w);
                     }
-                    acc = acc.or(&class.and(&leaf));
+                    let term = self.bdd.and(class, leaf);
+                    acc = self.bdd.or(acc, term);
                 }
                 acc
             }
             Obligation::Formula(f) => match f.node() {
-                Node::Lit(l) => self.literal(self.bit[&l.atom], !l.negated),
-                Node::Exists => self.constant(true),
+                Node::Lit(l) => self.bdd.literal(self.bit[&l.atom] as u32, !l.negated),
+                Node::Exists => TRUE,
                 Node::Next(g) => self.later(g)?,
-                Node::Eventually(g) => self.expand_formula(g)?.or(&itself),
+                Node::Eventually(g) => {
+                    let g = self.expand_formula(g)?;
+                    self.bdd.or(g, itself)
+                }
                 Node::Until(a, b) => {
                     let a = self.expand_formula(a)?;
-                    self.expand_formula(b)?.or(&a.and(&itself))
+                    let b = self.expand_formula(b)?;
+                    let stay = self.bdd.and(a, itself);
+                    self.bdd.or(b, stay)
                 }
                 Node::Then(a, b) => {
                     let start = self.state_of(a)?;
-                    let rest = self.expand_state(&start)?;
-                    let mut acc = itself.clone();
-                    for (class, next) in self.classes(&rest) {
-                        if next.is_false() {
+                    let rest = self.expand_state(start)?;
+                    let mut acc = itself;
+                    for (class, next) in self.classes(rest) {
+                        if next == FALSE {
                             continue;
                         }
-                        let class = self.in_universe(&class);
                         let w = self.intern(Obligation::Window(next, b.clone()))?;
-                        acc = acc.or(&class.and(&self.obligation(w)));
+                        let w = self.obligation(w);
+                        let term = self.bdd.and(class, w);
+                        acc = self.bdd.or(acc, term);
                     }
                     acc
                 }
@@ -412,29 +445,39 @@ impl Translator {
             },
         };
         let e = self.simplify_successors(e);
-        self.expansions[k as usize] = Some(e.clone());
+        self.expansions[k as usize] = Some(e);
         Ok(e)
     }
 
-    /// A state's expansion: every obligation variable of `state` replaced by its expansion.
-    fn expand_state(&mut self, state: &Bdd) -> Result<Bdd> {
-        let mut image: Vec<Bdd> = Vec::with_capacity(state.size());
-        for p in state.pointers() {
-            let e = if p.is_zero() {
-                self.constant(false)
-            } else if p.is_one() {
-                self.constant(true)
-            } else {
-                let k = (state.var_of(p).to_index() - self.atoms) as u32;
-                let e = self.expand(k)?;
-                let lo = &image[state.low_link_of(p).to_index()];
-                let hi = &image[state.high_link_of(p).to_index()];
-                // states are monotone in their obligations, so lo implies hi
-                lo.or(&e.and(hi))
-            };
-            image.push(e);
+    /// A state's expansion: every obligation variable of `state` replaced by its expansion,
+    /// node by node (each node's expansion kept for the states that share it).
+    fn expand_state(&mut self, state: u32) -> Result<u32> {
+        let mut stack = vec![state];
+        while let Some(&p) = stack.last() {
+            if Manager::is_terminal(p) || self.state_expansions.contains_key(&p) {
+                stack.pop();
+                continue;
+            }
+            let (low, high) = (self.bdd.low(p), self.bdd.high(p));
+            let pending: Vec<u32> = [low, high]
+                .into_iter()
+                .filter(|&q| !Manager::is_terminal(q) && !self.state_expansions.contains_key(&q))
+                .collect();
+            if !pending.is_empty() {
+                stack.extend(pending);
+                continue;
+            }
+            stack.pop();
+            let k = self.bdd.var(p) - self.atoms as u32;
+            let e = self.expand(k)?;
+            let image = |t: &Self, q: u32| if q <= TRUE { q } else { t.state_expansions[&q] };
+            let (lo, hi) = (image(self, low), image(self, high));
+            // states are monotone in their obligations, so lo implies hi
+            let stay = self.bdd.and(e, hi);
+            let r = self.bdd.or(lo, stay);
+            self.state_expansions.insert(p, r);
         }
-        Ok(image.pop().expect("a diagram has a root"))
+        Ok(if state <= TRUE { state } else { self.state_expansions[&state] })
     }
 
     /// The letter classes of an expansion, each with its successor state: the diagram cut
@@ -442,113 +485,114 @@ impl Translator {
     /// first) meets them; each cut's class is the atoms' part of the diagram with that cut as
     /// `true` and every other as `false`, built node by node over the nodes that reach the cut
     /// (found upwards from it), so the work follows the classes' own diagrams.
-    fn classes(&self, expansion: &Bdd) -> Vec<(Letters, Bdd)> {
-        let n = self.atoms;
-        let is_atom = |p: BddPointer| !p.is_terminal() && expansion.var_of(p).to_index() < n;
-        let root = expansion.root_pointer();
-        if !is_atom(root) {
-            return vec![(Letters::all(n), sub_diagram(expansion, root, MAX_VARIABLES))];
+    fn classes(&mut self, expansion: u32) -> Vec<(u32, u32)> {
+        /// Marks a child that is a cut (the rest are indices of the atoms' nodes).
+        const CUT: u32 = 1 << 31;
+        let n = self.atoms as u32;
+        if self.bdd.var(expansion) >= n {
+            return vec![(TRUE, expansion)];
         }
-        // children come before their parents in the diagram's layout
-        let size = expansion.size();
-        let mut cuts: Vec<BddPointer> = Vec::new();
-        let mut is_cut = vec![false; size];
-        let mut parents: Vec<Vec<u32>> = vec![Vec::new(); size];
-        for p in expansion.pointers().rev() {
-            if !is_atom(p) {
+        // the atoms' nodes in post-order (children first, so the root last), their children
+        // by index, and the cuts in walk order
+        let mut local: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut nodes: Vec<(u32, u32, u32)> = Vec::new();
+        let mut cuts: Vec<u32> = Vec::new();
+        let mut stack = vec![(expansion, false)];
+        while let Some((p, expanded)) = stack.pop() {
+            if local.contains_key(&p) {
                 continue;
             }
-            for child in [expansion.high_link_of(p), expansion.low_link_of(p)] {
-                parents[child.to_index()].push(p.to_index() as u32);
-                if !is_atom(child) && !is_cut[child.to_index()] {
-                    is_cut[child.to_index()] = true;
-                    cuts.push(child);
-                }
+            let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
+            if var >= n {
+                local.insert(p, CUT | cuts.len() as u32);
+                cuts.push(p);
+            } else if expanded {
+                local.insert(p, nodes.len() as u32);
+                nodes.push((var, local[&low], local[&high]));
+            } else {
+                stack.push((p, true));
+                stack.push((low, false));
+                stack.push((high, false));
             }
         }
-        let mut mark = vec![u32::MAX; size];
-        let mut image = vec![ZERO; size];
+        // parents of each node and cut (cut c is key nodes.len() + c), as one flat list
+        let key = |child: u32| match child & CUT {
+            0 => child as usize,
+            _ => nodes.len() + (child & !CUT) as usize,
+        };
+        let mut start = vec![0u32; nodes.len() + cuts.len() + 1];
+        for &(_, lo, hi) in &nodes {
+            start[key(lo) + 1] += 1;
+            start[key(hi) + 1] += 1;
+        }
+        for k in 1..start.len() {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut parents = vec![0u32; start[start.len() - 1] as usize];
+        for (i, &(_, lo, hi)) in nodes.iter().enumerate() {
+            for child in [lo, hi] {
+                parents[fill[key(child)] as usize] = i as u32;
+                fill[key(child)] += 1;
+            }
+        }
+        let parents_of = |k: usize| &parents[start[k] as usize..start[k + 1] as usize];
+        let mut mark = vec![u32::MAX; nodes.len()];
+        let mut image = vec![FALSE; nodes.len()];
         let mut above: Vec<u32> = Vec::new();
-        let mut stack: Vec<u32> = Vec::new();
-        cuts.iter()
-            .enumerate()
-            .map(|(c, &cut)| {
-                let c = c as u32;
-                mark[cut.to_index()] = c;
-                image[cut.to_index()] = ONE;
-                above.clear();
-                stack.push(cut.to_index() as u32);
-                while let Some(q) = stack.pop() {
-                    for &p in &parents[q as usize] {
-                        if mark[p as usize] != c {
-                            mark[p as usize] = c;
-                            above.push(p);
-                            stack.push(p);
-                        }
+        let mut up: Vec<usize> = Vec::new();
+        let mut out = Vec::with_capacity(cuts.len());
+        for (c, &cut) in cuts.iter().enumerate() {
+            let c = c as u32;
+            above.clear();
+            up.push(nodes.len() + c as usize);
+            while let Some(k) = up.pop() {
+                for &i in parents_of(k) {
+                    if mark[i as usize] != c {
+                        mark[i as usize] = c;
+                        above.push(i);
+                        up.push(i as usize);
                     }
                 }
-                above.sort_unstable();
-                let mut b = Builder::new(n as u16);
-                for &p in &above {
-                    let ptr = BddPointer::from_index(p as usize);
-                    let image_of = |q: BddPointer| {
-                        if mark[q.to_index()] == c {
-                            image[q.to_index()]
-                        } else {
-                            ZERO
-                        }
-                    };
-                    let lo = image_of(expansion.low_link_of(ptr));
-                    let hi = image_of(expansion.high_link_of(ptr));
-                    image[p as usize] = b.mk(expansion.var_of(ptr).to_index() as u16, lo, hi);
-                }
-                let class = Letters::from_bdd(b.finish(image[root.to_index()]));
-                (class, sub_diagram(expansion, cut, MAX_VARIABLES))
-            })
-            .collect()
+            }
+            above.sort_unstable();
+            for &i in &above {
+                let (var, lo, hi) = nodes[i as usize];
+                let image_of = |child: u32| match child & CUT {
+                    0 if mark[child as usize] == c => image[child as usize],
+                    0 => FALSE,
+                    _ if child == CUT | c => TRUE,
+                    _ => FALSE,
+                };
+                let (lo, hi) = (image_of(lo), image_of(hi));
+                image[i as usize] = self.bdd.mk(var, lo, hi);
+            }
+            out.push((image[nodes.len() - 1], cut));
+        }
+        out
     }
 
-    /// A letter class (over the atoms) as a diagram of the translation's variables.
-    fn in_universe(&self, class: &Letters) -> Bdd {
-        let bdd = class.bdd();
-        let mut b = Builder::new(MAX_VARIABLES);
-        let mut image: Vec<u32> = Vec::with_capacity(bdd.size());
-        for p in bdd.pointers() {
-            let node = if p.is_terminal() {
-                if p.is_one() {
-                    ONE
-                } else {
-                    ZERO
-                }
-            } else {
-                let lo = image[bdd.low_link_of(p).to_index()];
-                let hi = image[bdd.high_link_of(p).to_index()];
-                b.mk(bdd.var_of(p).to_index() as u16, lo, hi)
-            };
-            image.push(node);
-        }
-        b.finish(*image.last().expect("a root"))
+    /// A letter class (a diagram over the atoms) as a set of letters.
+    fn letters(&self, class: u32) -> Letters {
+        letters::from_nodes(self.atoms, class, |p| {
+            (self.bdd.var(p) as u16, self.bdd.low(p), self.bdd.high(p))
+        })
     }
 
     /// `exists` dropped where another obligation stands beside it: writing the state as
     /// `exists & a | b` (a, b monotone, without `exists`), every satisfying assignment of `a`
     /// other than the constant `true` sets some obligation, which needs the next position
     /// anyway, so the state is `a | b` = `a` unless `a` is `true`.
-    fn drop_exists(&self, state: Bdd) -> Bdd {
-        let var = BddVariable::from_index(self.atoms + self.exists as usize);
-        if !state.support_set_contains(&var) {
+    fn drop_exists(&mut self, state: u32) -> u32 {
+        let var = self.var(self.exists);
+        if !self.bdd.depends_on(state, var) {
             return state;
         }
-        let with = state.var_restrict(var, true);
-        if with.is_true() {
-            return state;
+        let with = self.bdd.restrict(state, &[(var, true)]);
+        if with == TRUE {
+            state
+        } else {
+            with
         }
-        sub_diagram(&with, with.root_pointer(), MAX_VARIABLES)
     }
-}
-
-/// `bdd` with the given variables fixed, laid out canonically.
-fn restrict(bdd: &Bdd, values: &[(BddVariable, bool)]) -> Bdd {
-    let r = bdd.restrict(values);
-    sub_diagram(&r, r.root_pointer(), MAX_VARIABLES)
 }

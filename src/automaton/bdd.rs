@@ -1,0 +1,447 @@
+//! A shared-node BDD manager for the translation.
+//!
+//! Every diagram of one translation lives in one [`Manager`]: nodes are hash-consed in a unique
+//! table, so a diagram is a `u32` and two diagrams are equal exactly when their ids are, and the
+//! Boolean operations keep a computed table, so a sub-problem met again (the same state's
+//! expansion, the same obligations' conjunction) costs one lookup. Nothing is ever freed: a
+//! manager lives as long as the translation it serves.
+//!
+//! Variables are numbered from 0 (the top of the order) upwards. The operations walk the
+//! diagrams with explicit stacks, so their depth is not bounded by the thread's stack.
+
+use rustc_hash::FxHashMap;
+
+/// The `false` diagram.
+pub(crate) const FALSE: u32 = 0;
+/// The `true` diagram.
+pub(crate) const TRUE: u32 = 1;
+
+/// The variable of the terminals: below every variable.
+const TERMINAL: u32 = u32::MAX;
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum Op {
+    And,
+    Or,
+    AndNot,
+}
+
+/// Hash-consed diagrams with a computed table.
+pub(crate) struct Manager {
+    /// (variable, low, high) of each node; 0 and 1 are the terminals.
+    nodes: Vec<(u32, u32, u32)>,
+    /// The unique table: open addressing over node ids, 0 for an empty slot (the terminals
+    /// are never in it); at most half full.
+    unique: Vec<u32>,
+    /// The computed table, direct-mapped and lossy as in CUDD: (f, g, op + 1, result), op + 1
+    /// = 0 for an empty entry. A lost entry costs only its recomputation.
+    computed: Vec<(u32, u32, u32, u32)>,
+}
+
+/// The computed table's smallest size.
+const MIN_COMPUTED: usize = 1 << 12;
+
+fn mix(a: u32, b: u32, c: u32) -> usize {
+    let h = (u64::from(a) << 32 | u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ u64::from(c).wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    (h ^ h >> 31) as usize
+}
+
+impl Manager {
+    /// A manager holding only the terminals.
+    pub(crate) fn new() -> Manager {
+        Manager {
+            nodes: vec![(TERMINAL, FALSE, FALSE), (TERMINAL, TRUE, TRUE)],
+            unique: vec![0; 1 << 10],
+            computed: vec![(0, 0, 0, 0); MIN_COMPUTED],
+        }
+    }
+
+    /// The variable tested at node `f` (`u32::MAX` at the terminals).
+    pub(crate) fn var(&self, f: u32) -> u32 {
+        self.nodes[f as usize].0
+    }
+
+    /// The low child of `f`.
+    pub(crate) fn low(&self, f: u32) -> u32 {
+        self.nodes[f as usize].1
+    }
+
+    /// The high child of `f`.
+    pub(crate) fn high(&self, f: u32) -> u32 {
+        self.nodes[f as usize].2
+    }
+
+    /// Whether `f` is a terminal.
+    pub(crate) fn is_terminal(f: u32) -> bool {
+        f <= TRUE
+    }
+
+    /// The node `var ? high : low` (both children below `var`).
+    pub(crate) fn mk(&mut self, var: u32, low: u32, high: u32) -> u32 {
+        if low == high {
+            return low;
+        }
+        debug_assert!(self.var(low) > var && self.var(high) > var);
+        let mask = self.unique.len() - 1;
+        let mut i = mix(var, low, high) & mask;
+        loop {
+            let id = self.unique[i];
+            if id == 0 {
+                break;
+            }
+            if self.nodes[id as usize] == (var, low, high) {
+                return id;
+            }
+            i = (i + 1) & mask;
+        }
+        let id = self.nodes.len() as u32;
+        self.nodes.push((var, low, high));
+        self.unique[i] = id;
+        if self.nodes.len() * 2 > self.unique.len() {
+            self.grow();
+        }
+        id
+    }
+
+    /// Doubles the unique table, and the computed table with it up to the node count.
+    fn grow(&mut self) {
+        let size = self.unique.len() * 2;
+        let mut unique = vec![0u32; size];
+        for (id, &(var, low, high)) in self.nodes.iter().enumerate().skip(2) {
+            let mut i = mix(var, low, high) & (size - 1);
+            while unique[i] != 0 {
+                i = (i + 1) & (size - 1);
+            }
+            unique[i] = id as u32;
+        }
+        self.unique = unique;
+        if self.computed.len() < self.nodes.len() {
+            let size = self.computed.len() * 2;
+            let mut computed = vec![(0, 0, 0, 0); size];
+            for &e in &self.computed {
+                if e.2 != 0 {
+                    computed[mix(e.0, e.1, e.2) & (size - 1)] = e;
+                }
+            }
+            self.computed = computed;
+        }
+    }
+
+    /// The cached result of `op` on (f, g), if the computed table still has it.
+    fn cached(&self, op: Op, f: u32, g: u32) -> Option<u32> {
+        let tag = op as u32 + 1;
+        let e = self.computed[mix(f, g, tag) & (self.computed.len() - 1)];
+        (e.0 == f && e.1 == g && e.2 == tag).then_some(e.3)
+    }
+
+    fn cache(&mut self, op: Op, f: u32, g: u32, r: u32) {
+        let tag = op as u32 + 1;
+        let i = mix(f, g, tag) & (self.computed.len() - 1);
+        self.computed[i] = (f, g, tag, r);
+    }
+
+    /// The diagram of variable `var`, or of its negation.
+    pub(crate) fn literal(&mut self, var: u32, positive: bool) -> u32 {
+        if positive {
+            self.mk(var, FALSE, TRUE)
+        } else {
+            self.mk(var, TRUE, FALSE)
+        }
+    }
+
+    /// The conjunction.
+    pub(crate) fn and(&mut self, f: u32, g: u32) -> u32 {
+        self.apply(Op::And, f, g)
+    }
+
+    /// The disjunction.
+    pub(crate) fn or(&mut self, f: u32, g: u32) -> u32 {
+        self.apply(Op::Or, f, g)
+    }
+
+    /// The letters of `f` not in `g`.
+    pub(crate) fn and_not(&mut self, f: u32, g: u32) -> u32 {
+        self.apply(Op::AndNot, f, g)
+    }
+
+    fn terminal_case(op: Op, f: u32, g: u32) -> Option<u32> {
+        match op {
+            Op::AndNot if f == FALSE || g == TRUE || f == g => Some(FALSE),
+            Op::AndNot if g == FALSE => Some(f),
+            Op::AndNot => None,
+            Op::And if f == FALSE || g == FALSE => Some(FALSE),
+            Op::And if f == TRUE || f == g => Some(g),
+            Op::And if g == TRUE => Some(f),
+            Op::Or if f == TRUE || g == TRUE => Some(TRUE),
+            Op::Or if f == FALSE || f == g => Some(g),
+            Op::Or if g == FALSE => Some(f),
+            _ => None,
+        }
+    }
+
+    fn apply(&mut self, op: Op, f: u32, g: u32) -> u32 {
+        enum Frame {
+            Call(u32, u32),
+            Build(u32, u32, u32),
+        }
+        let key = |f: u32, g: u32| if f <= g || op == Op::AndNot { (f, g) } else { (g, f) };
+        let mut stack = vec![Frame::Call(f, g)];
+        let mut results: Vec<u32> = Vec::new();
+        while let Some(frame) = stack.pop() {
+            match frame {
+                Frame::Call(f, g) => {
+                    if let Some(r) = Self::terminal_case(op, f, g) {
+                        results.push(r);
+                        continue;
+                    }
+                    let (a, b) = key(f, g);
+                    if let Some(r) = self.cached(op, a, b) {
+                        results.push(r);
+                        continue;
+                    }
+                    let v = self.var(f).min(self.var(g));
+                    let (f0, f1) = self.cofactors(f, v);
+                    let (g0, g1) = self.cofactors(g, v);
+                    stack.push(Frame::Build(v, f, g));
+                    stack.push(Frame::Call(f1, g1));
+                    stack.push(Frame::Call(f0, g0));
+                }
+                Frame::Build(v, f, g) => {
+                    let high = results.pop().expect("the high result");
+                    let low = results.pop().expect("the low result");
+                    let r = self.mk(v, low, high);
+                    let (a, b) = key(f, g);
+                    self.cache(op, a, b, r);
+                    results.push(r);
+                }
+            }
+        }
+        results.pop().expect("the result")
+    }
+
+    /// The cofactors of `f` on `var`, which is at or above `f`'s top variable.
+    fn cofactors(&self, f: u32, var: u32) -> (u32, u32) {
+        let (v, low, high) = self.nodes[f as usize];
+        if v == var {
+            (low, high)
+        } else {
+            (f, f)
+        }
+    }
+
+    /// `f` with the variables of `values` fixed (`values` sorted by variable).
+    pub(crate) fn restrict(&mut self, f: u32, values: &[(u32, bool)]) -> u32 {
+        debug_assert!(values.windows(2).all(|w| w[0].0 < w[1].0));
+        let Some(&(last, _)) = values.last() else {
+            return f;
+        };
+        let mut memo: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut stack = vec![(f, false)];
+        while let Some((g, expanded)) = stack.pop() {
+            if memo.contains_key(&g) {
+                continue;
+            }
+            let (v, low, high) = self.nodes[g as usize];
+            if v > last {
+                memo.insert(g, g);
+                continue;
+            }
+            if let Ok(i) = values.binary_search_by_key(&v, |&(var, _)| var) {
+                let child = if values[i].1 { high } else { low };
+                match memo.get(&child) {
+                    Some(&r) => {
+                        memo.insert(g, r);
+                    }
+                    None => {
+                        stack.push((g, true));
+                        stack.push((child, false));
+                    }
+                }
+                continue;
+            }
+            if expanded || (memo.contains_key(&low) && memo.contains_key(&high)) {
+                let r = self.mk(v, memo[&low], memo[&high]);
+                memo.insert(g, r);
+            } else {
+                stack.push((g, true));
+                stack.push((low, false));
+                stack.push((high, false));
+            }
+        }
+        memo[&f]
+    }
+
+    /// The variables `f` depends on, in increasing order.
+    pub(crate) fn support(&self, f: u32) -> Vec<u32> {
+        let mut seen = rustc_hash::FxHashSet::default();
+        let mut vars = Vec::new();
+        let mut stack = vec![f];
+        while let Some(g) = stack.pop() {
+            if Self::is_terminal(g) || !seen.insert(g) {
+                continue;
+            }
+            let (v, low, high) = self.nodes[g as usize];
+            vars.push(v);
+            stack.push(low);
+            stack.push(high);
+        }
+        vars.sort_unstable();
+        vars.dedup();
+        vars
+    }
+
+    /// The cube with the variables of `care` set to the bits of `value` (variable i is bit i).
+    pub(crate) fn cube(&mut self, care: u64, value: u64) -> u32 {
+        let mut f = TRUE;
+        let mut rest = care;
+        while rest != 0 {
+            let v = 63 - rest.leading_zeros();
+            rest &= !(1 << v);
+            f = if value >> v & 1 == 1 { self.mk(v, FALSE, f) } else { self.mk(v, f, FALSE) };
+        }
+        f
+    }
+
+    /// The number of satisfying valuations of `f` over variables 0..`vars` (all of `f`'s among
+    /// them).
+    pub(crate) fn count(&self, f: u32, vars: u32) -> u128 {
+        fn walk(m: &Manager, f: u32, vars: u32, memo: &mut FxHashMap<u32, u128>) -> u128 {
+            if f == FALSE {
+                return 0;
+            }
+            if f == TRUE {
+                return 1;
+            }
+            if let Some(&c) = memo.get(&f) {
+                return c;
+            }
+            let (v, low, high) = m.nodes[f as usize];
+            let level = |g: u32| if Manager::is_terminal(g) { vars } else { m.var(g) };
+            let c = (walk(m, low, vars, memo) << (level(low) - v - 1))
+                + (walk(m, high, vars, memo) << (level(high) - v - 1));
+            memo.insert(f, c);
+            c
+        }
+        let top = if Self::is_terminal(f) { vars } else { self.var(f) };
+        walk(self, f, vars, &mut FxHashMap::default()) << top
+    }
+
+    /// The smallest satisfying valuation of `f` as a number (variable i is bit i), for `f`
+    /// over variables below 64.
+    pub(crate) fn min_letter(&self, f: u32) -> Option<u64> {
+        fn walk(m: &Manager, f: u32, memo: &mut FxHashMap<u32, Option<u64>>) -> Option<u64> {
+            match f {
+                FALSE => return None,
+                TRUE => return Some(0),
+                _ => {}
+            }
+            if let Some(&r) = memo.get(&f) {
+                return r;
+            }
+            let (v, low, high) = m.nodes[f as usize];
+            let lo = walk(m, low, memo);
+            let hi = walk(m, high, memo).map(|h| h | 1 << v);
+            let r = match (lo, hi) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
+            memo.insert(f, r);
+            r
+        }
+        walk(self, f, &mut FxHashMap::default())
+    }
+
+    /// Whether every valuation of the cube (`care`, `value`) satisfies `f`.
+    pub(crate) fn contains_cube(&self, f: u32, care: u64, value: u64) -> bool {
+        fn walk(
+            m: &Manager,
+            f: u32,
+            care: u64,
+            value: u64,
+            memo: &mut FxHashMap<u32, bool>,
+        ) -> bool {
+            if Manager::is_terminal(f) {
+                return f == TRUE;
+            }
+            if let Some(&r) = memo.get(&f) {
+                return r;
+            }
+            let (v, low, high) = m.nodes[f as usize];
+            let r = if care >> v & 1 == 1 {
+                walk(m, if value >> v & 1 == 1 { high } else { low }, care, value, memo)
+            } else {
+                walk(m, low, care, value, memo) && walk(m, high, care, value, memo)
+            };
+            memo.insert(f, r);
+            r
+        }
+        walk(self, f, care, value, &mut FxHashMap::default())
+    }
+
+    /// Whether `f` depends on `var`.
+    pub(crate) fn depends_on(&self, f: u32, var: u32) -> bool {
+        let mut seen = rustc_hash::FxHashSet::default();
+        let mut stack = vec![f];
+        while let Some(g) = stack.pop() {
+            let (v, low, high) = self.nodes[g as usize];
+            if v > var || !seen.insert(g) {
+                continue;
+            }
+            if v == var {
+                return true;
+            }
+            stack.push(low);
+            stack.push(high);
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The truth table of `f` over variables 0..n, bit l of the letter being variable l.
+    fn table(m: &Manager, f: u32, n: u32) -> Vec<bool> {
+        (0..1u32 << n)
+            .map(|l| {
+                let mut g = f;
+                while !Manager::is_terminal(g) {
+                    g = if l >> m.var(g) & 1 == 1 { m.high(g) } else { m.low(g) };
+                }
+                g == TRUE
+            })
+            .collect()
+    }
+
+    #[test]
+    fn operations_agree_with_truth_tables_and_are_canonical() {
+        let mut m = Manager::new();
+        let n = 4;
+        let x: Vec<u32> = (0..n).map(|v| m.literal(v, true)).collect();
+        let nx: Vec<u32> = (0..n).map(|v| m.literal(v, false)).collect();
+        // (x0 & !x2) | (x1 & x3) | (!x0 & x3), built two ways
+        let a = m.and(x[0], nx[2]);
+        let b = m.and(x[1], x[3]);
+        let c = m.and(nx[0], x[3]);
+        let ab = m.or(a, b);
+        let f = m.or(ab, c);
+        let bc = m.or(c, b);
+        let g = m.or(bc, a);
+        assert_eq!(f, g);
+        let expect = |l: u32| {
+            let bit = |i: u32| l >> i & 1 == 1;
+            (bit(0) && !bit(2)) || (bit(1) && bit(3)) || (!bit(0) && bit(3))
+        };
+        assert_eq!(table(&m, f, n), (0..16).map(expect).collect::<Vec<_>>());
+        let r = m.restrict(f, &[(0, true), (3, false)]);
+        let expect_r = (0..16).map(|l| expect((l | 1) & !8)).collect::<Vec<_>>();
+        assert_eq!(table(&m, r, n), expect_r);
+        assert_eq!(m.support(r), vec![2]);
+        assert!(m.depends_on(f, 2) && !m.depends_on(r, 1));
+        let fa = m.and(f, nx[3]);
+        let expect_fa = (0..16).map(|l| expect(l) && l & 8 == 0).collect::<Vec<_>>();
+        assert_eq!(table(&m, fa, n), expect_fa);
+    }
+}
