@@ -1,7 +1,7 @@
 """The wrapper on MountainCar-v0 (not tlc's) driven by a scripted policy: no learning, no
 torch; a check that the task of sb3_foreign.py is reachable and what the wrapper reports.
 
-    python examples/python/scripted_mountaincar.py      # in any venv with ./python installed
+    python examples/python/scripted_mountaincar.py [--task energy|position]   # any venv with tlc
 
 The policy pushes along the velocity (energy pumping). Over 50 episodes it prints the success
 rate, the mean episode length, the mean return of the wrapper's reward, and one episode's
@@ -10,18 +10,24 @@ high-level steps (the root's edges).
 
 from __future__ import annotations
 
+import argparse
+
 import gymnasium
 import numpy as np
 
 import tlc
 import tlc.gym
-from mountaincar_task import SPEC
+from mountaincar_task import TASKS
 
 
 def main() -> None:
-    art = tlc.compile(SPEC, name="mountaincar.tl")
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--task", choices=sorted(TASKS), default="energy")
+    args = ap.parse_args()
+    spec, variables = TASKS[args.task]
+    art = tlc.compile(spec, name="mountaincar.tl")
     env = tlc.gym.TemporalLogicWrapper(
-        gymnasium.make("MountainCar-v0"), art, variables={"pos": 0, "vel": 1},
+        gymnasium.make("MountainCar-v0"), art, variables=variables,
         reward="potential", gamma=0.99, w=1.0,
     )
     wins, lengths, returns, edges = 0, [], [], []
@@ -40,7 +46,8 @@ def main() -> None:
                 break
         lengths.append(steps)
         returns.append(total)
-    print(f"scripted policy, MountainCar-v0 + TemporalLogicWrapper ({' → '.join(env.task_names)}): "
+    print(f"scripted policy, MountainCar-v0 + TemporalLogicWrapper (task {args.task}, "
+          f"{' → '.join(env.task_names)}): "
           f"success {wins / 50:.2f} over 50 episodes, length {np.mean(lengths):.1f}, "
           f"return {np.mean(returns):.3f}")
     print("episode 0, the root's edges (step, edge, automaton states):", edges)
