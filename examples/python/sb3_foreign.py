@@ -16,9 +16,9 @@ when the task is done; success is counted over 50 deterministic episodes (reset 
 update, batch 64, 4 epochs, GAE lambda 0.98, γ 0.99, no entropy bonus, observations and
 rewards normalised by VecNormalize), 10^5 steps.
 
-Results on this machine (2 cores, one thread, 10^5 steps): success 1.00 for seeds 0 to 4, about
-35 s each, imports and evaluation included; also 1.00 after 2·10^4 steps (14 s) and 5·10^5
-(187 s), seed 0.
+Results on this machine (2 cores shared, load about 3, one thread, 10^5 steps): success 1.00
+for seeds 0 to 4, 25 to 35 s each, imports and evaluation included. Seed 0: 0.70 after 2·10^4
+steps (8 s), 1.00 after 5·10^4 (14 s) and 5·10^5 (105 s), and 1.00 with ``--no-guidance``.
 
 Why the first version (``--task position``, the swing sub-task ``pos < -0.9``) stopped at 0.24:
 its dense terms are position distances. With the paper's reward (equation 11) PPO learns "push
@@ -33,8 +33,8 @@ potential-based reward ranks the pumping policy first (0.91 against 0.35), but i
 right that pumping starts with, so PPO never finds the sparse reward: 0.00. With the energy as
 the swing's dense term the shaping pays for every unit of energy the engine adds, which is
 exactly what MountainCar needs. (With the energy task and the paper's reward: 0.00 too, the
-policy pushes right throughout and its energy stays below e_back: every step pays
-w·(e − e_back), about −0.03, less than the climb would, about −0.2.)
+policy pushes right throughout and its energy stays below e_back: every step there pays
+w·(e − e_back), about −0.03, where a step of the climb would pay about −0.2.)
 """
 
 from __future__ import annotations
@@ -53,11 +53,11 @@ import tlc.gym
 from mountaincar_task import TASKS
 
 
-def make(artifact_json: str, task: str, reward: str):
+def make(artifact_json: str, task: str, reward: str, guidance: bool):
     env = gymnasium.make("MountainCar-v0")
     return tlc.gym.TemporalLogicWrapper(
         env, tlc.Artifact.from_json(artifact_json), variables=TASKS[task][1],
-        reward=reward, guidance=True, gamma=0.99,
+        reward=reward, guidance=guidance, gamma=0.99,
     )
 
 
@@ -68,10 +68,13 @@ def main() -> None:
     ap.add_argument("--task", choices=sorted(TASKS), default="energy")
     ap.add_argument("--reward", choices=["paper", "potential", "acceptance", "progress"],
                     default="potential")
+    ap.add_argument("--no-guidance", action="store_true",
+                    help="no ρ and gradient in the observation")
     args = ap.parse_args()
     t0 = time.time()
     art = tlc.compile(TASKS[args.task][0], name="mountaincar.tl")
-    kwargs = dict(artifact_json=art.to_json(), task=args.task, reward=args.reward)
+    kwargs = dict(artifact_json=art.to_json(), task=args.task, reward=args.reward,
+                  guidance=not args.no_guidance)
     envs = make_vec_env(make, n_envs=16, seed=args.seed, env_kwargs=kwargs)
     envs = VecNormalize(envs, gamma=0.99)
     model = PPO("MlpPolicy", envs, n_steps=16, batch_size=64, n_epochs=4, gae_lambda=0.98,
@@ -95,9 +98,9 @@ def main() -> None:
                 lengths.append(steps)
                 break
     print(f"SB3 PPO, MountainCar-v0 + TemporalLogicWrapper (task {args.task}, reward "
-          f"{args.reward}, seed {args.seed}): success {wins / 50:.2f} over 50 deterministic "
-          f"episodes, mean length {np.mean(lengths):.1f}, after {args.steps} steps, "
-          f"{time.time() - t0:.0f} s")
+          f"{args.reward}{', no guidance' if args.no_guidance else ''}, seed {args.seed}): "
+          f"success {wins / 50:.2f} over 50 deterministic episodes, mean length "
+          f"{np.mean(lengths):.1f}, after {args.steps} steps, {time.time() - t0:.0f} s")
 
 
 if __name__ == "__main__":
