@@ -255,16 +255,28 @@ impl Dfa {
             }
             blocks.push(members);
         }
-        // the edges' letters as diagrams of one manager: unions are cached, equality is O(1)
+        // the edges' letters as diagrams of one manager (unions are cached, equality is O(1)),
+        // and each state's incoming edges as (source, label), both as flat lists
         let mut bdd = Manager::new();
-        let mut label: Vec<Vec<u32>> = vec![Vec::new(); n];
-        let mut incoming: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
+        let mut start = vec![0u32; n + 1];
         for &s in reachable {
-            for (e, (t, l)) in self.out[s as usize].iter().enumerate() {
-                incoming[*t as usize].push((s, e as u32));
-                label[s as usize].push(l.to_manager(&mut bdd));
+            for (t, _) in &self.out[s as usize] {
+                start[*t as usize + 1] += 1;
             }
         }
+        for k in 1..=n {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut incoming = vec![(0u32, 0u32); start[n] as usize];
+        for &s in reachable {
+            for (t, l) in &self.out[s as usize] {
+                incoming[fill[*t as usize] as usize] = (s, l.to_manager(&mut bdd));
+                fill[*t as usize] += 1;
+            }
+        }
+        let incoming_of =
+            |t: u32| &incoming[start[t as usize] as usize..start[t as usize + 1] as usize];
         // The automaton is complete, so the letters from any state into all states are every
         // letter, and splitting by one of the two first blocks splits by the other too: only
         // the smaller goes into the work list (and later, all pieces of a split block but
@@ -276,30 +288,37 @@ impl Dfa {
             in_work[smaller as usize] = true;
             work.push_back(smaller);
         }
+        let mut into: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut triples: Vec<(u32, u32, u32)> = Vec::new();
         while let Some(splitter) = work.pop_front() {
             in_work[splitter as usize] = false;
             // the letters leading from each predecessor into the splitter
-            let mut into: FxHashMap<u32, u32> = FxHashMap::default();
+            into.clear();
             for &t in &blocks[splitter as usize] {
-                for &(s, e) in &incoming[t as usize] {
-                    let l = label[s as usize][e as usize];
+                for &(s, l) in incoming_of(t) {
                     let m = into.entry(s).or_insert(FALSE);
                     *m = bdd.or(*m, l);
                 }
             }
-            // group the predecessors by block, then by their letters
-            let mut touched: FxHashMap<u32, FxHashMap<u32, Vec<u32>>> = FxHashMap::default();
-            let mut sources: Vec<u32> = into.keys().copied().collect();
-            sources.sort_unstable();
-            for s in sources {
-                let l = into.remove(&s).expect("a key");
-                touched.entry(block_of[s as usize]).or_default().entry(l).or_default().push(s);
+            // the predecessors by block, then by their letters, then in order
+            triples.clear();
+            triples.extend(into.iter().map(|(&s, &l)| (block_of[s as usize], l, s)));
+            triples.sort_unstable();
+            let mut touched: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
+            for (i, &(b, l, s)) in triples.iter().enumerate() {
+                let same_block = i > 0 && triples[i - 1].0 == b;
+                if !same_block {
+                    touched.push((b, Vec::new()));
+                }
+                let groups = &mut touched.last_mut().expect("pushed").1;
+                if same_block && triples[i - 1].1 == l {
+                    groups.last_mut().expect("a group").push(s);
+                } else {
+                    groups.push(vec![s]);
+                }
             }
-            let mut touched: Vec<(u32, FxHashMap<u32, Vec<u32>>)> = touched.into_iter().collect();
-            touched.sort_unstable_by_key(|(b, _)| *b);
-            for (b, groups) in touched {
+            for (b, mut groups) in touched {
                 let size = blocks[b as usize].len();
-                let mut groups: Vec<Vec<u32>> = groups.into_values().collect();
                 if groups.len() == 1 && groups[0].len() == size {
                     continue; // every state of the block has the same letters into the splitter
                 }

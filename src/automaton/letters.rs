@@ -340,7 +340,7 @@ pub(crate) fn from_nodes(
     root: u32,
     node: impl Fn(u32) -> (u16, u32, u32),
 ) -> Letters {
-    Letters(copy_canonical(vars(atoms), root, FxHashMap::default(), node))
+    Letters(copy_canonical(vars(atoms), root, SparseIndex::default(), node))
 }
 
 /// Where [`copy_canonical`] keeps the new index of each node it has copied.
@@ -359,13 +359,34 @@ impl NodeIndex for Vec<u32> {
     }
 }
 
-/// For a small part of a large diagram.
-impl NodeIndex for FxHashMap<u32, u32> {
+/// For a small diagram among many nodes: a list searched in order while it is short (most
+/// letter sets have a few nodes), a hash map beyond.
+#[derive(Default)]
+struct SparseIndex {
+    short: Vec<(u32, u32)>,
+    long: FxHashMap<u32, u32>,
+}
+
+/// The most entries [`SparseIndex`] searches in order.
+const SHORT_INDEX: usize = 24;
+
+impl NodeIndex for SparseIndex {
     fn get(&self, p: u32) -> Option<u32> {
-        FxHashMap::get(self, &p).copied()
+        if self.long.is_empty() {
+            self.short.iter().find(|&&(q, _)| q == p).map(|&(_, i)| i)
+        } else {
+            self.long.get(&p).copied()
+        }
     }
     fn set(&mut self, p: u32, i: u32) {
-        self.insert(p, i);
+        if self.long.is_empty() && self.short.len() < SHORT_INDEX {
+            self.short.push((p, i));
+        } else {
+            if self.long.is_empty() {
+                self.long.extend(self.short.drain(..));
+            }
+            self.long.insert(p, i);
+        }
     }
 }
 

@@ -64,7 +64,6 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
     let mut ids: FxHashMap<u32, u32> = FxHashMap::default();
     let mut states = vec![initial];
     ids.insert(initial, 0);
-    let mut letters: FxHashMap<u32, Letters> = FxHashMap::default();
     let mut out = Vec::new();
     let mut i = 0;
     while i < states.len() {
@@ -84,8 +83,7 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
                     id
                 }
             };
-            let class = letters.entry(class).or_insert_with(|| t.letters(class)).clone();
-            edges.push((id, class));
+            edges.push((id, t.letters(class)));
         }
         out.push(edges);
         i += 1;
