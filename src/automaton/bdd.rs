@@ -116,7 +116,7 @@ impl Manager {
             unique[i] = id as u32;
         }
         self.unique = unique;
-        if self.computed.len() < self.nodes.len() {
+        if self.computed.len() * 2 < self.nodes.len() {
             let size = self.computed.len() * 2;
             let mut computed = vec![(0, 0, 0, 0); size];
             for &e in &self.computed {
