@@ -160,6 +160,12 @@ impl Dfa {
     /// splitters (the last one's sets follow from the others'), so each state is in a splitter
     /// O(log n) times: O(m log n) operations on letter sets for m edges.
     pub fn minimize(&self) -> Dfa {
+        self.minimize_labelled().dfa
+    }
+
+    /// [`minimize`](Self::minimize), with the result's edge letters also as diagrams of one
+    /// manager.
+    pub(crate) fn minimize_labelled(&self) -> Minimal {
         if self.accepting[0] {
             let mut out = self.out.clone();
             out.push(self.out[0].clone());
@@ -171,9 +177,16 @@ impl Dfa {
         self.minimize_from(0)
     }
 
-    fn minimize_from(&self, start: u32) -> Dfa {
+    fn minimize_from(&self, start: u32) -> Minimal {
         let reachable = self.reachable_from(start);
-        let block_of = self.equivalence(&reachable);
+        // the edges' letters as diagrams of one manager: unions are cached, equality is O(1)
+        let mut bdd = Manager::new();
+        let mut label: Vec<Vec<u32>> = vec![Vec::new(); self.len()];
+        for &s in &reachable {
+            label[s as usize] =
+                self.out[s as usize].iter().map(|(_, l)| l.to_manager(&mut bdd)).collect();
+        }
+        let block_of = self.equivalence(&reachable, &mut bdd, &label);
         let mut member: FxHashMap<u32, u32> = FxHashMap::default();
         for &s in &reachable {
             member.entry(block_of[s as usize]).or_insert(s);
@@ -183,35 +196,57 @@ impl Dfa {
         let mut representative = vec![start];
         number.insert(block_of[start as usize], 0);
         let mut out = Vec::new();
+        let mut labels = Vec::new();
+        let mut slot: FxHashMap<u32, usize> = FxHashMap::default();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
-            let by_block = merge_classes(
-                self.out[s as usize]
-                    .iter()
-                    .map(|(t, l)| (l.clone(), block_of[*t as usize]))
-                    .collect(),
-            );
-            let mut keyed: Vec<(u64, u32, Letters)> = by_block
+            // the edges into each block joined: (block, label, the first edge, joined)
+            let mut by_block: Vec<(u32, u32, usize, bool)> = Vec::new();
+            slot.clear();
+            for (k, (t, _)) in self.out[s as usize].iter().enumerate() {
+                let b = block_of[*t as usize];
+                let l = label[s as usize][k];
+                match slot.get(&b) {
+                    Some(&j) => {
+                        let e = &mut by_block[j];
+                        e.1 = bdd.or(e.1, l);
+                        e.3 = true;
+                    }
+                    None => {
+                        slot.insert(b, by_block.len());
+                        by_block.push((b, l, k, false));
+                    }
+                }
+            }
+            let mut keyed: Vec<(u64, u32, u32, Letters)> = by_block
                 .into_iter()
-                .map(|(l, b)| (l.min_letter().expect("edges are not empty"), b, l))
+                .map(|(b, l, k, joined)| {
+                    let letters = if joined {
+                        Letters::from_manager(self.atoms, &bdd, l)
+                    } else {
+                        self.out[s as usize][k].1.clone()
+                    };
+                    (bdd.min_letter(l).expect("edges are not empty"), b, l, letters)
+                })
                 .collect();
-            keyed.sort_unstable_by_key(|&(m, _, _)| m);
+            keyed.sort_unstable_by_key(|&(m, ..)| m);
             let mut edges = Vec::with_capacity(keyed.len());
-            for (_, b, l) in keyed {
+            for (_, b, l, letters) in keyed {
                 let fresh = number.len() as u32;
                 let id = *number.entry(b).or_insert_with(|| {
                     representative.push(member[&b]);
                     fresh
                 });
-                edges.push((id, l));
+                edges.push((id, letters, l));
             }
-            edges.sort_unstable_by_key(|&(t, _)| t);
-            out.push(edges);
+            edges.sort_unstable_by_key(|&(t, ..)| t);
+            labels.push(edges.iter().map(|&(.., l)| l).collect());
+            out.push(edges.into_iter().map(|(t, letters, _)| (t, letters)).collect());
             i += 1;
         }
         let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
-        Dfa { atoms: self.atoms, out, accepting }
+        Minimal { dfa: Dfa { atoms: self.atoms, out, accepting }, bdd, labels }
     }
 
     /// The states reachable from `start`, in breadth-first order.
@@ -234,7 +269,7 @@ impl Dfa {
 
     /// The block of each state (`u32::MAX` for the unreachable) under language equivalence,
     /// among the `reachable` states.
-    fn equivalence(&self, reachable: &[u32]) -> Vec<u32> {
+    fn equivalence(&self, reachable: &[u32], bdd: &mut Manager, label: &[Vec<u32>]) -> Vec<u32> {
         let n = self.len();
         let mut block_of = vec![u32::MAX; n];
         let mut blocks: Vec<Vec<u32>> = Vec::new();
@@ -255,9 +290,7 @@ impl Dfa {
             }
             blocks.push(members);
         }
-        // the edges' letters as diagrams of one manager (unions are cached, equality is O(1)),
-        // and each state's incoming edges as (source, label), both as flat lists
-        let mut bdd = Manager::new();
+        // each state's incoming edges as (source, label), as one flat list
         let mut start = vec![0u32; n + 1];
         for &s in reachable {
             for (t, _) in &self.out[s as usize] {
@@ -270,8 +303,8 @@ impl Dfa {
         let mut fill = start.clone();
         let mut incoming = vec![(0u32, 0u32); start[n] as usize];
         for &s in reachable {
-            for (t, l) in &self.out[s as usize] {
-                incoming[fill[*t as usize] as usize] = (s, l.to_manager(&mut bdd));
+            for (k, (t, _)) in self.out[s as usize].iter().enumerate() {
+                incoming[fill[*t as usize] as usize] = (s, label[s as usize][k]);
                 fill[*t as usize] += 1;
             }
         }
@@ -598,6 +631,15 @@ impl Nfa {
             sets.iter().map(|s| s.iter().any(|&q| self.accepting[q as usize])).collect();
         Ok(Dfa::new(self.atoms, out, accepting))
     }
+}
+
+/// A minimal DFA with its edges' letters also as diagrams of one manager, for work that goes
+/// on with the diagrams (guards).
+pub(crate) struct Minimal {
+    pub(crate) dfa: Dfa,
+    pub(crate) bdd: Manager,
+    /// The letters of edge k of state s, as `labels[s][k]`.
+    pub(crate) labels: Vec<Vec<u32>>,
 }
 
 /// Classes with the same key merged (their letters joined), in order of first appearance.

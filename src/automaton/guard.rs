@@ -251,20 +251,39 @@ pub struct Guards {
 impl Guards {
     /// Guards over `atoms` atoms.
     pub fn new(atoms: usize) -> Guards {
-        Guards { atoms: atoms as u32, bdd: Manager::new(), primes: FxHashMap::default() }
+        Guards::with_manager(atoms, Manager::new())
+    }
+
+    /// Guards of diagrams of `bdd`.
+    pub(crate) fn with_manager(atoms: usize, bdd: Manager) -> Guards {
+        Guards { atoms: atoms as u32, bdd, primes: FxHashMap::default() }
     }
 
     /// The guard of `letters` (over the atoms given to [`new`](Self::new)): the same as
     /// [`Guard::from_letters`].
     pub fn guard(&mut self, letters: &Letters) -> Guard {
         debug_assert_eq!(letters.atoms(), self.atoms as usize);
+        Self::trivial(letters).unwrap_or_else(|| {
+            let f = letters.to_manager(&mut self.bdd);
+            self.general(f)
+        })
+    }
+
+    /// The guard of `letters`, which is diagram `f` of the manager given to
+    /// [`with_manager`](Self::with_manager).
+    pub(crate) fn guard_of(&mut self, letters: &Letters, f: u32) -> Guard {
+        Self::trivial(letters).unwrap_or_else(|| self.general(f))
+    }
+
+    /// The guard of no letter or of one cube.
+    fn trivial(letters: &Letters) -> Option<Guard> {
         if letters.is_empty() {
-            return Guard { cubes: Vec::new() };
+            return Some(Guard { cubes: Vec::new() });
         }
-        if let Some((care, value)) = letters.as_cube() {
-            return Guard { cubes: vec![Cube::new(care, value)] };
-        }
-        let f = letters.to_manager(&mut self.bdd);
+        letters.as_cube().map(|(care, value)| Guard { cubes: vec![Cube::new(care, value)] })
+    }
+
+    fn general(&mut self, f: u32) -> Guard {
         let mut cubes = match self.primes(f) {
             Some(primes) => {
                 let mut primes = primes.to_vec();

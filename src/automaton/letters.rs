@@ -269,6 +269,11 @@ impl Letters {
         image.pop().expect("a diagram has a root")
     }
 
+    /// The set of diagram `f` of `manager`, over `atoms` atoms (its variable i atom i).
+    pub(crate) fn from_manager(atoms: usize, manager: &super::bdd::Manager, f: u32) -> Letters {
+        from_nodes(atoms, f, |p| (manager.var(p) as u16, manager.low(p), manager.high(p)))
+    }
+
     /// The set as a diagram of `manager` (atom i its variable i).
     pub(crate) fn to_manager(&self, manager: &mut super::bdd::Manager) -> u32 {
         let bdd = &self.0;

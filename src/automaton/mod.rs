@@ -72,12 +72,13 @@ pub struct Automaton {
 impl Automaton {
     /// The automaton of a DFA, minimised and canonically numbered first.
     pub fn new(dfa: &Dfa) -> Automaton {
-        let dfa = dfa.minimize();
+        let dfa::Minimal { dfa, bdd, labels } = dfa.minimize_labelled();
         let mut edges = Vec::with_capacity(dfa.edge_count());
-        let mut guards = Guards::new(dfa.atoms());
+        let mut guards = Guards::with_manager(dfa.atoms(), bdd);
         for s in 0..dfa.len() as u32 {
-            for (to, letters) in dfa.edges(s) {
-                edges.push(Edge { from: s, to: *to, guard: guards.guard(letters) });
+            for (k, (to, letters)) in dfa.edges(s).iter().enumerate() {
+                let guard = guards.guard_of(letters, labels[s as usize][k]);
+                edges.push(Edge { from: s, to: *to, guard });
             }
         }
         Automaton::assemble(dfa, edges)

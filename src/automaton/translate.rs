@@ -44,7 +44,7 @@ use rustc_hash::FxHashMap;
 
 use super::bdd::{Manager, FALSE, TRUE};
 use super::dfa::Dfa;
-use super::letters::{self, Letters};
+use super::letters::Letters;
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, Formula, Node};
@@ -572,9 +572,7 @@ impl Translator {
 
     /// A letter class (a diagram over the atoms) as a set of letters.
     fn letters(&self, class: u32) -> Letters {
-        letters::from_nodes(self.atoms, class, |p| {
-            (self.bdd.var(p) as u16, self.bdd.low(p), self.bdd.high(p))
-        })
+        Letters::from_manager(self.atoms, &self.bdd, class)
     }
 
     /// `exists` dropped where another obligation stands beside it: writing the state as
