@@ -36,6 +36,9 @@ pub(crate) struct Manager {
     /// The computed table, direct-mapped and lossy as in CUDD: (f, g, op + 1, result), op + 1
     /// = 0 for an empty entry. A lost entry costs only its recomputation.
     computed: Vec<(u32, u32, u32, u32)>,
+    /// The smallest satisfying valuation of each node, once asked for (see
+    /// [`min_letter`](Self::min_letter)): `None` until then.
+    min_letters: Vec<Option<Option<u64>>>,
 }
 
 /// The computed table's smallest size.
@@ -54,6 +57,7 @@ impl Manager {
             nodes: vec![(TERMINAL, FALSE, FALSE), (TERMINAL, TRUE, TRUE)],
             unique: vec![0; 1 << 10],
             computed: vec![(0, 0, 0, 0); MIN_COMPUTED],
+            min_letters: Vec::new(),
         }
     }
 
@@ -329,27 +333,29 @@ impl Manager {
 
     /// The smallest satisfying valuation of `f` as a number (variable i is bit i), for `f`
     /// over variables below 64.
-    pub(crate) fn min_letter(&self, f: u32) -> Option<u64> {
-        fn walk(m: &Manager, f: u32, memo: &mut FxHashMap<u32, Option<u64>>) -> Option<u64> {
+    pub(crate) fn min_letter(&mut self, f: u32) -> Option<u64> {
+        // a node's smallest valuation depends on the node alone: it is kept across calls
+        fn walk(m: &mut Manager, f: u32) -> Option<u64> {
             match f {
                 FALSE => return None,
                 TRUE => return Some(0),
                 _ => {}
             }
-            if let Some(&r) = memo.get(&f) {
+            if let Some(r) = m.min_letters[f as usize] {
                 return r;
             }
             let (v, low, high) = m.nodes[f as usize];
-            let lo = walk(m, low, memo);
-            let hi = walk(m, high, memo).map(|h| h | 1 << v);
+            let lo = walk(m, low);
+            let hi = walk(m, high).map(|h| h | 1 << v);
             let r = match (lo, hi) {
                 (Some(a), Some(b)) => Some(a.min(b)),
                 (a, b) => a.or(b),
             };
-            memo.insert(f, r);
+            m.min_letters[f as usize] = Some(r);
             r
         }
-        walk(self, f, &mut FxHashMap::default())
+        self.min_letters.resize(self.nodes.len(), None);
+        walk(self, f)
     }
 
     /// Whether every valuation of the cube (`care`, `value`) satisfies `f`.
