@@ -35,7 +35,7 @@ fn main() {
 
     if let Some(formula) = args.iter().position(|a| a == "--formula").and_then(|i| args.get(i + 1))
     {
-        match time_tlc(formula) {
+        match time_tlc(formula, DEFAULT_MAX_STATES * 10) {
             Some((secs, states, edges)) => println!("{states} states, {edges} edges: {secs:.6} s"),
             None => println!("error"),
         }
@@ -58,7 +58,7 @@ fn main() {
         let mut peers_alive = (true, true);
         for n in sizes {
             let formula = make(n);
-            let Some((secs, states, edges)) = time_tlc(&formula) else {
+            let Some((secs, states, edges)) = time_tlc(&formula, DEFAULT_MAX_STATES * 10) else {
                 println!("| {family} | {n} | – | – | error | | |");
                 break;
             };
@@ -86,17 +86,26 @@ fn main() {
         let mut rng = rand::rngs::StdRng::seed_from_u64(atoms as u64);
         let mut times = Vec::new();
         let mut max_states = 0;
+        let mut over = 0;
         for _ in 0..10 {
             let f = random_cosafe(&mut rng, atoms);
-            if let Some((secs, states, _)) = time_tlc(&f) {
-                times.push(secs);
-                max_states = max_states.max(states);
+            match time_tlc(&f, DEFAULT_MAX_STATES) {
+                Some((secs, states, _)) => {
+                    times.push(secs);
+                    max_states = max_states.max(states);
+                }
+                None => over += 1,
             }
         }
         times.sort_by(f64::total_cmp);
         let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
+        let over = if over > 0 {
+            format!(" ({over} over {DEFAULT_MAX_STATES} states)")
+        } else {
+            String::new()
+        };
         println!(
-            "| random ({} formulas, median) | {atoms} atoms | ≤ {max_states} | | {median:.6} | | |",
+            "| random ({} formulas, median){over} | {atoms} atoms | ≤ {max_states} | | {median:.6} | | |",
             times.len()
         );
     }
@@ -115,12 +124,13 @@ fn peer_cell(present: bool, t: Option<f64>, budget: f64) -> String {
     }
 }
 
-/// The median seconds of compiling `formula`, with its states and edges (SPEC 3 counts).
-fn time_tlc(formula: &str) -> Option<(f64, usize, usize)> {
+/// The median seconds of compiling `formula` with at most `max_states` states, with its states
+/// and edges (SPEC 3 counts); `None` if it fails (for example past `max_states`).
+fn time_tlc(formula: &str, max_states: usize) -> Option<(f64, usize, usize)> {
     let once = || -> Option<(f64, usize, usize)> {
         let start = Instant::now();
         let spec = tlc::load_formula(&Source::new("<formula>", formula)).ok()?;
-        let task = compile_task(&spec, spec.root().ok()?, DEFAULT_MAX_STATES * 10).ok()?;
+        let task = compile_task(&spec, spec.root().ok()?, max_states).ok()?;
         let stats = task.automaton.stats();
         Some((start.elapsed().as_secs_f64(), stats.states_total, stats.edges_total))
     };
