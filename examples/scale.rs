@@ -9,8 +9,10 @@
 //! `(F a1 & F b1) | … | (F an & F bn)`, and random co-safe formulas over 16 and 32 atoms. tlc's
 //! time is the median of repeated in-process compilations (parse, translate, minimise, guards);
 //! the peers' is one process each, with a time limit. A family stops growing once a row of it
-//! takes longer than `--budget` seconds (default 20). `--tail` prints only the particle flat
-//! composition and the corpus throughput; `--formula F` times one formula.
+//! takes longer than `--budget` seconds (default 20); the random formulas are compiled one per
+//! child process, each stopped after the budget. `--tail` prints only the particle flat
+//! composition and the corpus throughput, `--random` only the random rows, and
+//! `--formula F [--max-states N]` times one formula.
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -35,10 +37,20 @@ fn main() {
 
     if let Some(formula) = args.iter().position(|a| a == "--formula").and_then(|i| args.get(i + 1))
     {
-        match time_tlc(formula, DEFAULT_MAX_STATES * 10) {
+        let max_states = args
+            .iter()
+            .position(|a| a == "--max-states")
+            .and_then(|i| args.get(i + 1))
+            .and_then(|s| s.parse::<usize>().ok())
+            .unwrap_or(DEFAULT_MAX_STATES * 10);
+        match time_tlc(formula, max_states) {
             Some((secs, states, edges)) => println!("{states} states, {edges} edges: {secs:.6} s"),
             None => println!("error"),
         }
+        return;
+    }
+    if args.iter().any(|a| a == "--random") {
+        random_rows(budget, limit);
         return;
     }
     if args.iter().any(|a| a == "--tail") {
@@ -82,35 +94,45 @@ fn main() {
             }
         }
     }
+    random_rows(budget, limit);
+    particle_flat(root);
+    corpus(root);
+}
+
+/// The rows of random co-safe formulas over 16 and 32 atoms: the median of 10 formulas each.
+fn random_rows(budget: f64, limit: Duration) {
     for atoms in [16, 32] {
         let mut rng = rand::rngs::StdRng::seed_from_u64(atoms as u64);
         let mut times = Vec::new();
         let mut max_states = 0;
-        let mut over = 0;
+        let (mut over_states, mut over_time) = (0, 0);
         for _ in 0..10 {
             let f = random_cosafe(&mut rng, atoms);
-            match time_tlc(&f, DEFAULT_MAX_STATES) {
-                Some((secs, states, _)) => {
+            match time_in_child(&f, DEFAULT_MAX_STATES, limit) {
+                Outcome::Done(secs, states) => {
                     times.push(secs);
                     max_states = max_states.max(states);
                 }
-                None => over += 1,
+                Outcome::OverStates => over_states += 1,
+                Outcome::OverTime => over_time += 1,
             }
         }
         times.sort_by(f64::total_cmp);
         let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
-        let over = if over > 0 {
-            format!(" ({over} over {DEFAULT_MAX_STATES} states)")
-        } else {
-            String::new()
-        };
+        let mut beyond = Vec::new();
+        if over_states > 0 {
+            beyond.push(format!("{over_states} over {DEFAULT_MAX_STATES} states"));
+        }
+        if over_time > 0 {
+            beyond.push(format!("{over_time} over {budget:.0} s"));
+        }
+        let beyond =
+            if beyond.is_empty() { String::new() } else { format!(" ({})", beyond.join(", ")) };
         println!(
-            "| random ({} formulas, median){over} | {atoms} atoms | ≤ {max_states} | | {median:.6} | | |",
+            "| random ({} formulas, median){beyond} | {atoms} atoms | ≤ {max_states} | | {median:.6} | | |",
             times.len()
         );
     }
-    particle_flat(root);
-    corpus(root);
 }
 
 /// A family of formulas: its name, the sizes to try, and the formula of each size.
@@ -144,6 +166,49 @@ fn time_tlc(formula: &str, max_states: usize) -> Option<(f64, usize, usize)> {
     }
     times.sort_by(f64::total_cmp);
     Some((times[times.len() / 2], first.1, first.2))
+}
+
+/// How a compilation in a child process ended.
+enum Outcome {
+    /// Its median seconds and its states.
+    Done(f64, usize),
+    /// It failed: more states than allowed.
+    OverStates,
+    /// It ran past the time limit and was stopped.
+    OverTime,
+}
+
+/// Compiles `formula` in a child process (this program with `--formula`) with at most
+/// `max_states` states, stopped after `limit`: one formula cannot hold up a row.
+fn time_in_child(formula: &str, max_states: usize, limit: Duration) -> Outcome {
+    let exe = std::env::current_exe().expect("the path of this program");
+    let spawned = Command::new(exe)
+        .args(["--formula", formula, "--max-states", &max_states.to_string()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let Ok(mut child) = spawned else { return Outcome::OverStates };
+    let start = Instant::now();
+    loop {
+        match child.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if start.elapsed() <= limit => std::thread::sleep(Duration::from_millis(5)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Outcome::OverTime;
+            }
+        }
+    }
+    let mut out = String::new();
+    let _ = child.stdout.take().map(|mut o| std::io::Read::read_to_string(&mut o, &mut out));
+    // "S states, E edges: T s", or "error"
+    let states = out.split(' ').next().and_then(|s| s.parse::<usize>().ok());
+    let secs = out.rsplit(": ").next().and_then(|s| s.trim().trim_end_matches(" s").parse().ok());
+    match (states, secs) {
+        (Some(states), Some(secs)) => Outcome::Done(secs, states),
+        _ => Outcome::OverStates,
+    }
 }
 
 fn run_with_limit(mut cmd: Command, limit: Duration) -> Option<f64> {
