@@ -276,6 +276,33 @@ impl Manager {
         memo[&f]
     }
 
+    /// The nodes reachable from `f`, children before parents (so `f` last), not descending
+    /// below the nodes where `is_leaf` holds (terminals must be leaves); with each node's place
+    /// in that order. Among siblings the high child's part comes first.
+    pub(crate) fn post_order(
+        &self,
+        f: u32,
+        is_leaf: impl Fn(u32) -> bool,
+    ) -> (Vec<u32>, FxHashMap<u32, usize>) {
+        let mut order = Vec::new();
+        let mut place: FxHashMap<u32, usize> = FxHashMap::default();
+        let mut stack = vec![(f, false)];
+        while let Some((p, expanded)) = stack.pop() {
+            if place.contains_key(&p) {
+                continue;
+            }
+            if expanded || is_leaf(p) {
+                place.insert(p, order.len());
+                order.push(p);
+            } else {
+                stack.push((p, true));
+                stack.push((self.low(p), false));
+                stack.push((self.high(p), false));
+            }
+        }
+        (order, place)
+    }
+
     /// The variables `f` depends on, in increasing order.
     pub(crate) fn support(&self, f: u32) -> Vec<u32> {
         let mut seen = rustc_hash::FxHashSet::default();

@@ -290,26 +290,18 @@ impl Translator {
     /// atoms' part of the diagram rebuilt over the simplified cuts, in one pass.
     fn simplify_successors(&mut self, expansion: u32) -> u32 {
         let n = self.atoms as u32;
-        let mut image: FxHashMap<u32, u32> = FxHashMap::default();
-        let mut stack = vec![(expansion, false)];
-        while let Some((p, expanded)) = stack.pop() {
-            if image.contains_key(&p) {
-                continue;
-            }
+        let (order, place) = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n);
+        let mut image = Vec::with_capacity(order.len());
+        for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
-            if var >= n {
-                let simple = self.simplify(p);
-                image.insert(p, simple);
-            } else if expanded {
-                let node = self.bdd.mk(var, image[&low], image[&high]);
-                image.insert(p, node);
+            let node = if var >= n {
+                self.simplify(p)
             } else {
-                stack.push((p, true));
-                stack.push((low, false));
-                stack.push((high, false));
-            }
+                self.bdd.mk(var, image[place[&low]], image[place[&high]])
+            };
+            image.push(node);
         }
-        image[&expansion]
+        *image.last().expect("the expansion comes last")
     }
 
     fn obligation(&mut self, k: u32) -> u32 {
@@ -492,25 +484,18 @@ impl Translator {
         }
         // the atoms' nodes in post-order (children first, so the root last), their children
         // by index, and the cuts in walk order
-        let mut local: FxHashMap<u32, u32> = FxHashMap::default();
+        let (order, place) = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n);
+        let mut local: Vec<u32> = Vec::with_capacity(order.len());
         let mut nodes: Vec<(u32, u32, u32)> = Vec::new();
         let mut cuts: Vec<u32> = Vec::new();
-        let mut stack = vec![(expansion, false)];
-        while let Some((p, expanded)) = stack.pop() {
-            if local.contains_key(&p) {
-                continue;
-            }
+        for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
             if var >= n {
-                local.insert(p, CUT | cuts.len() as u32);
+                local.push(CUT | cuts.len() as u32);
                 cuts.push(p);
-            } else if expanded {
-                local.insert(p, nodes.len() as u32);
-                nodes.push((var, local[&low], local[&high]));
             } else {
-                stack.push((p, true));
-                stack.push((low, false));
-                stack.push((high, false));
+                local.push(nodes.len() as u32);
+                nodes.push((var, local[place[&low]], local[place[&high]]));
             }
         }
         // parents of each node and cut (cut c is key nodes.len() + c), as one flat list
