@@ -932,6 +932,7 @@ fn kill_9_in_the_middle_of_train_then_resume() {
             }
         }
     }
+    // (a fast build may have written the run's metrics before the kill: --force replaces them)
     let tiny = dir.join("tiny.toml");
     std::fs::write(&tiny, TINY).unwrap();
     worked(&tlc(&[
@@ -944,6 +945,7 @@ fn kill_9_in_the_middle_of_train_then_resume() {
         s(&tiny),
         "--out",
         s(&run),
+        "--force",
     ]));
 }
 
