@@ -346,6 +346,10 @@ impl Guards {
 
     /// An irredundant cover of `f` by `primes` (see the module documentation).
     fn cover(&mut self, f: u32, primes: &[Cube]) -> Vec<Cube> {
+        if primes.len() <= ESSENTIAL_CHECK && all_essential(primes) {
+            // the cover below would choose them all, and drop none
+            return primes.to_vec();
+        }
         let sets: Vec<u32> = primes.iter().map(|p| self.bdd.cube(p.care, p.value)).collect();
         let others = self.unions_of_others(&sets);
         let mut essential: Vec<(u64, usize)> = (0..primes.len())
@@ -439,6 +443,20 @@ impl Guards {
         cubes.extend(cs);
         (cubes, computed)
     }
+}
+
+/// Up to this many primes, [`all_essential`] is tried (on the cubes, without diagrams) before
+/// the cover is computed.
+const ESSENTIAL_CHECK: usize = 32;
+
+/// Whether no cube is covered by the others.
+fn all_essential(cubes: &[Cube]) -> bool {
+    let mut others = Vec::with_capacity(cubes.len());
+    (0..cubes.len()).all(|i| {
+        others.clear();
+        others.extend(cubes.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &d)| d));
+        !covers_cube(&others, cubes[i])
+    })
 }
 
 /// Drops, from the last to the first, every cube that the others cover (the cubes before it,
