@@ -61,6 +61,11 @@ impl Manager {
         }
     }
 
+    /// The number of nodes (terminals included): every node id is below it.
+    pub(crate) fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
     /// The variable tested at node `f` (`u32::MAX` at the terminals).
     pub(crate) fn var(&self, f: u32) -> u32 {
         self.nodes[f as usize].0
@@ -411,24 +416,6 @@ impl Manager {
         }
         walk(self, f, care, value, &mut FxHashMap::default())
     }
-
-    /// Whether `f` depends on `var`.
-    pub(crate) fn depends_on(&self, f: u32, var: u32) -> bool {
-        let mut seen = rustc_hash::FxHashSet::default();
-        let mut stack = vec![f];
-        while let Some(g) = stack.pop() {
-            let (v, low, high) = self.nodes[g as usize];
-            if v > var || !seen.insert(g) {
-                continue;
-            }
-            if v == var {
-                return true;
-            }
-            stack.push(low);
-            stack.push(high);
-        }
-        false
-    }
 }
 
 #[cfg(test)]
@@ -472,7 +459,7 @@ mod tests {
         let expect_r = (0..16).map(|l| expect((l | 1) & !8)).collect::<Vec<_>>();
         assert_eq!(table(&m, r, n), expect_r);
         assert_eq!(m.support(r), vec![2]);
-        assert!(m.depends_on(f, 2) && !m.depends_on(r, 1));
+        assert_eq!(m.support(f), vec![0, 1, 2, 3]);
         let fa = m.and(f, nx[3]);
         let expect_fa = (0..16).map(|l| expect(l) && l & 8 == 0).collect::<Vec<_>>();
         assert_eq!(table(&m, fa, n), expect_fa);

@@ -9,7 +9,7 @@ use std::collections::VecDeque;
 use rustc_hash::FxHashMap;
 
 use super::bdd::{Manager, FALSE};
-use super::letters::{Input, Letters};
+use super::letters::{Export, Input, Letters};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
 
@@ -166,243 +166,18 @@ impl Dfa {
     /// [`minimize`](Self::minimize), with the result's edge letters also as diagrams of one
     /// manager.
     pub(crate) fn minimize_labelled(&self) -> Minimal {
-        if self.accepting[0] {
-            let mut out = self.out.clone();
-            out.push(self.out[0].clone());
-            let mut accepting = self.accepting.clone();
-            accepting.push(false);
-            let extended = Dfa { atoms: self.atoms, out, accepting };
-            return extended.minimize_from(self.len() as u32);
-        }
-        self.minimize_from(0)
-    }
-
-    fn minimize_from(&self, start: u32) -> Minimal {
-        let reachable = self.reachable_from(start);
-        // the edges' letters as diagrams of one manager: unions are cached, equality is O(1)
         let mut bdd = Manager::new();
-        let mut label: Vec<Vec<u32>> = vec![Vec::new(); self.len()];
-        for &s in &reachable {
-            label[s as usize] =
-                self.out[s as usize].iter().map(|(_, l)| l.to_manager(&mut bdd)).collect();
-        }
-        let block_of = self.equivalence(&reachable, &mut bdd, &label);
-        let mut member: FxHashMap<u32, u32> = FxHashMap::default();
-        for &s in &reachable {
-            member.entry(block_of[s as usize]).or_insert(s);
-        }
-        // breadth-first numbering of the blocks from the initial state's
-        let mut number: FxHashMap<u32, u32> = FxHashMap::default();
-        let mut representative = vec![start];
-        number.insert(block_of[start as usize], 0);
-        let mut out = Vec::new();
-        let mut labels = Vec::new();
-        let mut slot: FxHashMap<u32, usize> = FxHashMap::default();
-        let mut i = 0;
-        while i < representative.len() {
-            let s = representative[i];
-            // the edges into each block joined: (block, label, the first edge, joined)
-            let mut by_block: Vec<(u32, u32, usize, bool)> = Vec::new();
-            slot.clear();
-            for (k, (t, _)) in self.out[s as usize].iter().enumerate() {
-                let b = block_of[*t as usize];
-                let l = label[s as usize][k];
-                match slot.get(&b) {
-                    Some(&j) => {
-                        let e = &mut by_block[j];
-                        e.1 = bdd.or(e.1, l);
-                        e.3 = true;
-                    }
-                    None => {
-                        slot.insert(b, by_block.len());
-                        by_block.push((b, l, k, false));
-                    }
-                }
-            }
-            let mut keyed: Vec<(u64, u32, u32, Letters)> = by_block
-                .into_iter()
-                .map(|(b, l, k, joined)| {
-                    let letters = if joined {
-                        Letters::from_manager(self.atoms, &bdd, l)
-                    } else {
-                        self.out[s as usize][k].1.clone()
-                    };
-                    (bdd.min_letter(l).expect("edges are not empty"), b, l, letters)
-                })
-                .collect();
-            keyed.sort_unstable_by_key(|&(m, ..)| m);
-            let mut edges = Vec::with_capacity(keyed.len());
-            for (_, b, l, letters) in keyed {
-                let fresh = number.len() as u32;
-                let id = *number.entry(b).or_insert_with(|| {
-                    representative.push(member[&b]);
-                    fresh
-                });
-                edges.push((id, letters, l));
-            }
-            edges.sort_unstable_by_key(|&(t, ..)| t);
-            labels.push(edges.iter().map(|&(.., l)| l).collect());
-            out.push(edges.into_iter().map(|(t, letters, _)| (t, letters)).collect());
-            i += 1;
-        }
-        let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
-        Minimal { dfa: Dfa { atoms: self.atoms, out, accepting }, bdd, labels }
-    }
-
-    /// The states reachable from `start`, in breadth-first order.
-    fn reachable_from(&self, start: u32) -> Vec<u32> {
-        let mut seen = vec![false; self.len()];
-        seen[start as usize] = true;
-        let mut order = vec![start];
-        let mut i = 0;
-        while i < order.len() {
-            for &(t, _) in &self.out[order[i] as usize] {
-                if !seen[t as usize] {
-                    seen[t as usize] = true;
-                    order.push(t);
-                }
-            }
-            i += 1;
-        }
-        order
-    }
-
-    /// The block of each state (`u32::MAX` for the unreachable) under language equivalence,
-    /// among the `reachable` states.
-    fn equivalence(&self, reachable: &[u32], bdd: &mut Manager, label: &[Vec<u32>]) -> Vec<u32> {
-        let n = self.len();
-        let mut block_of = vec![u32::MAX; n];
-        let mut blocks: Vec<Vec<u32>> = Vec::new();
-        let mut position = vec![0usize; n];
-        for accepting in [false, true] {
-            let members: Vec<u32> = reachable
-                .iter()
-                .copied()
-                .filter(|&s| self.accepting[s as usize] == accepting)
-                .collect();
-            if members.is_empty() {
-                continue;
-            }
-            let b = blocks.len() as u32;
-            for (k, &s) in members.iter().enumerate() {
-                block_of[s as usize] = b;
-                position[s as usize] = k;
-            }
-            blocks.push(members);
-        }
-        // each state's incoming edges as (source, label), as one flat list
-        let mut start = vec![0u32; n + 1];
-        for &s in reachable {
-            for (t, _) in &self.out[s as usize] {
-                start[*t as usize + 1] += 1;
-            }
-        }
-        for k in 1..=n {
-            start[k] += start[k - 1];
-        }
-        let mut fill = start.clone();
-        let mut incoming = vec![(0u32, 0u32); start[n] as usize];
-        for &s in reachable {
-            for (k, (t, _)) in self.out[s as usize].iter().enumerate() {
-                incoming[fill[*t as usize] as usize] = (s, label[s as usize][k]);
-                fill[*t as usize] += 1;
-            }
-        }
-        let incoming_of =
-            |t: u32| &incoming[start[t as usize] as usize..start[t as usize + 1] as usize];
-        // The automaton is complete, so the letters from any state into all states are every
-        // letter, and splitting by one of the two first blocks splits by the other too: only
-        // the smaller goes into the work list (and later, all pieces of a split block but
-        // the largest, when the block itself is not waiting).
-        let mut in_work = vec![false; blocks.len()];
-        let mut work: VecDeque<u32> = VecDeque::new();
-        if blocks.len() == 2 {
-            let smaller = u32::from(blocks[1].len() < blocks[0].len());
-            in_work[smaller as usize] = true;
-            work.push_back(smaller);
-        }
-        let mut into: FxHashMap<u32, u32> = FxHashMap::default();
-        let mut triples: Vec<(u32, u32, u32)> = Vec::new();
-        while let Some(splitter) = work.pop_front() {
-            in_work[splitter as usize] = false;
-            // the letters leading from each predecessor into the splitter
-            into.clear();
-            for &t in &blocks[splitter as usize] {
-                for &(s, l) in incoming_of(t) {
-                    let m = into.entry(s).or_insert(FALSE);
-                    *m = bdd.or(*m, l);
-                }
-            }
-            // the predecessors by block, then by their letters, then in order
-            triples.clear();
-            triples.extend(into.iter().map(|(&s, &l)| (block_of[s as usize], l, s)));
-            triples.sort_unstable();
-            let mut touched: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
-            for (i, &(b, l, s)) in triples.iter().enumerate() {
-                let same_block = i > 0 && triples[i - 1].0 == b;
-                if !same_block {
-                    touched.push((b, Vec::new()));
-                }
-                let groups = &mut touched.last_mut().expect("pushed").1;
-                if same_block && triples[i - 1].1 == l {
-                    groups.last_mut().expect("a group").push(s);
-                } else {
-                    groups.push(vec![s]);
-                }
-            }
-            for (b, mut groups) in touched {
-                let size = blocks[b as usize].len();
-                if groups.len() == 1 && groups[0].len() == size {
-                    continue; // every state of the block has the same letters into the splitter
-                }
-                groups.sort_unstable_by_key(|g| g[0]);
-                // the states that stay in b: the rest, or else the first group
-                let stays_rest = groups.iter().map(Vec::len).sum::<usize>() < size;
-                let moving = if stays_rest { &groups[..] } else { &groups[1..] };
-                let mut pieces = vec![b];
-                for g in moving {
-                    let nb = blocks.len() as u32;
-                    for &s in g {
-                        let members = &mut blocks[b as usize];
-                        let k = position[s as usize];
-                        members.swap_remove(k);
-                        if k < members.len() {
-                            position[members[k] as usize] = k;
-                        }
-                    }
-                    for (k, &s) in g.iter().enumerate() {
-                        block_of[s as usize] = nb;
-                        position[s as usize] = k;
-                    }
-                    blocks.push(g.clone());
-                    in_work.push(false);
-                    pieces.push(nb);
-                }
-                if in_work[b as usize] {
-                    for &p in &pieces[1..] {
-                        in_work[p as usize] = true;
-                        work.push_back(p);
-                    }
-                } else {
-                    let largest = *pieces
-                        .iter()
-                        .max_by_key(|&&p| (blocks[p as usize].len(), std::cmp::Reverse(p)))
-                        .expect("pieces");
-                    for &p in &pieces {
-                        if p != largest {
-                            in_work[p as usize] = true;
-                            work.push_back(p);
-                        }
-                    }
-                }
-            }
-        }
-        block_of
+        let out = self
+            .out
+            .iter()
+            .map(|edges| edges.iter().map(|(t, l)| (*t, l.to_manager(&mut bdd))).collect())
+            .collect();
+        Symbolic { atoms: self.atoms, bdd, out, accepting: self.accepting.clone() }.minimize()
     }
 
     /// Whether some two reachable states accept the same language (a minimal DFA has none).
     pub fn has_equivalent_states(&self) -> bool {
-        self.minimize().len() < self.reachable_from(0).len()
+        self.minimize().len() < reachable_from(&self.out, 0).len()
     }
 }
 
@@ -640,6 +415,257 @@ pub(crate) struct Minimal {
     pub(crate) bdd: Manager,
     /// The letters of edge k of state s, as `labels[s][k]`.
     pub(crate) labels: Vec<Vec<u32>>,
+}
+
+/// A complete DFA whose edges' letters are diagrams of one manager (the translator's, or one
+/// made for minimisation): each state's edges (target, letters) are ordered by target, with
+/// non-empty, pairwise disjoint letters that cover every letter.
+pub(crate) struct Symbolic {
+    pub(crate) atoms: usize,
+    pub(crate) bdd: Manager,
+    pub(crate) out: Vec<Vec<(u32, u32)>>,
+    pub(crate) accepting: Vec<bool>,
+}
+
+impl Symbolic {
+    /// The same automaton with [`Letters`] edges.
+    pub(crate) fn to_dfa(&self) -> Dfa {
+        let mut export = Export::default();
+        let out = self
+            .out
+            .iter()
+            .map(|edges| {
+                edges.iter().map(|&(t, l)| (t, export.letters(self.atoms, &self.bdd, l))).collect()
+            })
+            .collect();
+        Dfa { atoms: self.atoms, out, accepting: self.accepting.clone() }
+    }
+
+    /// The minimal DFA, as [`Dfa::minimize`] describes it, with its edges' letters also as
+    /// diagrams of this manager.
+    pub(crate) fn minimize(mut self) -> Minimal {
+        if self.accepting[0] {
+            // a non-accepting copy of the initial state becomes the initial state
+            self.out.push(self.out[0].clone());
+            self.accepting.push(false);
+            let start = self.out.len() as u32 - 1;
+            return self.minimize_from(start);
+        }
+        self.minimize_from(0)
+    }
+
+    fn len(&self) -> usize {
+        self.accepting.len()
+    }
+
+    fn minimize_from(mut self, start: u32) -> Minimal {
+        let reachable = reachable_from(&self.out, start);
+        let block_of = self.equivalence(&reachable);
+        let bdd = &mut self.bdd;
+        let mut member: FxHashMap<u32, u32> = FxHashMap::default();
+        for &s in &reachable {
+            member.entry(block_of[s as usize]).or_insert(s);
+        }
+        // breadth-first numbering of the blocks from the initial state's
+        let mut number: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut representative = vec![start];
+        number.insert(block_of[start as usize], 0);
+        let mut out = Vec::new();
+        let mut labels = Vec::new();
+        let mut slot: FxHashMap<u32, usize> = FxHashMap::default();
+        let mut export = Export::default();
+        let mut i = 0;
+        while i < representative.len() {
+            let s = representative[i];
+            // the edges into each block joined: (block, label)
+            let mut by_block: Vec<(u32, u32)> = Vec::new();
+            slot.clear();
+            for &(t, l) in &self.out[s as usize] {
+                let b = block_of[t as usize];
+                match slot.get(&b) {
+                    Some(&j) => by_block[j].1 = bdd.or(by_block[j].1, l),
+                    None => {
+                        slot.insert(b, by_block.len());
+                        by_block.push((b, l));
+                    }
+                }
+            }
+            let mut keyed: Vec<(u64, u32, u32)> = by_block
+                .into_iter()
+                .map(|(b, l)| (bdd.min_letter(l).expect("edges are not empty"), b, l))
+                .collect();
+            keyed.sort_unstable_by_key(|&(m, ..)| m);
+            let mut edges = Vec::with_capacity(keyed.len());
+            for (_, b, l) in keyed {
+                let fresh = number.len() as u32;
+                let id = *number.entry(b).or_insert_with(|| {
+                    representative.push(member[&b]);
+                    fresh
+                });
+                edges.push((id, l));
+            }
+            edges.sort_unstable_by_key(|&(t, _)| t);
+            labels.push(edges.iter().map(|&(_, l)| l).collect());
+            out.push(
+                edges.into_iter().map(|(t, l)| (t, export.letters(self.atoms, bdd, l))).collect(),
+            );
+            i += 1;
+        }
+        let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
+        Minimal { dfa: Dfa { atoms: self.atoms, out, accepting }, bdd: self.bdd, labels }
+    }
+
+    /// The block of each state (`u32::MAX` for the unreachable) under language equivalence,
+    /// among the `reachable` states.
+    fn equivalence(&mut self, reachable: &[u32]) -> Vec<u32> {
+        let n = self.len();
+        let bdd = &mut self.bdd;
+        let mut block_of = vec![u32::MAX; n];
+        let mut blocks: Vec<Vec<u32>> = Vec::new();
+        let mut position = vec![0usize; n];
+        for accepting in [false, true] {
+            let members: Vec<u32> = reachable
+                .iter()
+                .copied()
+                .filter(|&s| self.accepting[s as usize] == accepting)
+                .collect();
+            if members.is_empty() {
+                continue;
+            }
+            let b = blocks.len() as u32;
+            for (k, &s) in members.iter().enumerate() {
+                block_of[s as usize] = b;
+                position[s as usize] = k;
+            }
+            blocks.push(members);
+        }
+        // each state's incoming edges as (source, label), as one flat list
+        let mut start = vec![0u32; n + 1];
+        for &s in reachable {
+            for (t, _) in &self.out[s as usize] {
+                start[*t as usize + 1] += 1;
+            }
+        }
+        for k in 1..=n {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut incoming = vec![(0u32, 0u32); start[n] as usize];
+        for &s in reachable {
+            for &(t, l) in &self.out[s as usize] {
+                incoming[fill[t as usize] as usize] = (s, l);
+                fill[t as usize] += 1;
+            }
+        }
+        let incoming_of =
+            |t: u32| &incoming[start[t as usize] as usize..start[t as usize + 1] as usize];
+        // The automaton is complete, so the letters from any state into all states are every
+        // letter, and splitting by one of the two first blocks splits by the other too: only
+        // the smaller goes into the work list (and later, all pieces of a split block but
+        // the largest, when the block itself is not waiting).
+        let mut in_work = vec![false; blocks.len()];
+        let mut work: VecDeque<u32> = VecDeque::new();
+        if blocks.len() == 2 {
+            let smaller = u32::from(blocks[1].len() < blocks[0].len());
+            in_work[smaller as usize] = true;
+            work.push_back(smaller);
+        }
+        let mut into: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut triples: Vec<(u32, u32, u32)> = Vec::new();
+        while let Some(splitter) = work.pop_front() {
+            in_work[splitter as usize] = false;
+            // the letters leading from each predecessor into the splitter
+            into.clear();
+            for &t in &blocks[splitter as usize] {
+                for &(s, l) in incoming_of(t) {
+                    let m = into.entry(s).or_insert(FALSE);
+                    *m = bdd.or(*m, l);
+                }
+            }
+            // the predecessors by block, then by their letters, then in order
+            triples.clear();
+            triples.extend(into.iter().map(|(&s, &l)| (block_of[s as usize], l, s)));
+            triples.sort_unstable();
+            let mut touched: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
+            for (i, &(b, l, s)) in triples.iter().enumerate() {
+                let same_block = i > 0 && triples[i - 1].0 == b;
+                if !same_block {
+                    touched.push((b, Vec::new()));
+                }
+                let groups = &mut touched.last_mut().expect("pushed").1;
+                if same_block && triples[i - 1].1 == l {
+                    groups.last_mut().expect("a group").push(s);
+                } else {
+                    groups.push(vec![s]);
+                }
+            }
+            for (b, mut groups) in touched {
+                let size = blocks[b as usize].len();
+                if groups.len() == 1 && groups[0].len() == size {
+                    continue; // every state of the block has the same letters into the splitter
+                }
+                groups.sort_unstable_by_key(|g| g[0]);
+                // the states that stay in b: the rest, or else the first group
+                let stays_rest = groups.iter().map(Vec::len).sum::<usize>() < size;
+                let moving = if stays_rest { &groups[..] } else { &groups[1..] };
+                let mut pieces = vec![b];
+                for g in moving {
+                    let nb = blocks.len() as u32;
+                    for &s in g {
+                        let members = &mut blocks[b as usize];
+                        let k = position[s as usize];
+                        members.swap_remove(k);
+                        if k < members.len() {
+                            position[members[k] as usize] = k;
+                        }
+                    }
+                    for (k, &s) in g.iter().enumerate() {
+                        block_of[s as usize] = nb;
+                        position[s as usize] = k;
+                    }
+                    blocks.push(g.clone());
+                    in_work.push(false);
+                    pieces.push(nb);
+                }
+                if in_work[b as usize] {
+                    for &p in &pieces[1..] {
+                        in_work[p as usize] = true;
+                        work.push_back(p);
+                    }
+                } else {
+                    let largest = *pieces
+                        .iter()
+                        .max_by_key(|&&p| (blocks[p as usize].len(), std::cmp::Reverse(p)))
+                        .expect("pieces");
+                    for &p in &pieces {
+                        if p != largest {
+                            in_work[p as usize] = true;
+                            work.push_back(p);
+                        }
+                    }
+                }
+            }
+        }
+        block_of
+    }
+}
+
+/// The states reachable from `start` along `out`'s edges (target, label), breadth-first.
+fn reachable_from<L>(out: &[Vec<(u32, L)>], start: u32) -> Vec<u32> {
+    let mut seen = vec![false; out.len()];
+    seen[start as usize] = true;
+    let mut order = vec![start];
+    let mut i = 0;
+    while i < order.len() {
+        for (t, _) in &out[order[i] as usize] {
+            if !seen[*t as usize] {
+                seen[*t as usize] = true;
+                order.push(*t);
+            }
+        }
+        i += 1;
+    }
+    order
 }
 
 /// Classes with the same key merged (their letters joined), in order of first appearance.

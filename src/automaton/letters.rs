@@ -14,6 +14,8 @@
 use biodivine_lib_bdd::{Bdd, BddNode, BddPointer, BddVariable};
 use rustc_hash::FxHashMap;
 
+use super::bdd::Manager;
+
 /// A set of letters over a fixed number of atoms.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Letters(Bdd);
@@ -269,13 +271,8 @@ impl Letters {
         image.pop().expect("a diagram has a root")
     }
 
-    /// The set of diagram `f` of `manager`, over `atoms` atoms (its variable i atom i).
-    pub(crate) fn from_manager(atoms: usize, manager: &super::bdd::Manager, f: u32) -> Letters {
-        from_nodes(atoms, f, |p| (manager.var(p) as u16, manager.low(p), manager.high(p)))
-    }
-
     /// The set as a diagram of `manager` (atom i its variable i).
-    pub(crate) fn to_manager(&self, manager: &mut super::bdd::Manager) -> u32 {
+    pub(crate) fn to_manager(&self, manager: &mut Manager) -> u32 {
         let bdd = &self.0;
         let mut image: Vec<u32> = Vec::with_capacity(bdd.size());
         for p in bdd.pointers() {
@@ -333,19 +330,60 @@ impl Builder {
 
     /// The diagram rooted at `root`.
     pub(crate) fn finish(&self, root: u32) -> Bdd {
-        let index = vec![u32::MAX; self.nodes.len()];
-        copy_canonical(self.num_vars, root, index, |p| self.nodes[p as usize])
+        let mut index = vec![u32::MAX; self.nodes.len()];
+        let node = |p: u32| self.nodes[p as usize];
+        copy_canonical(self.num_vars, root, &mut index, node, (&mut Vec::new(), &mut Vec::new()))
     }
 }
 
-/// The set over `atoms` atoms of a diagram given node by node: `node(p)` is `(var, low, high)`
-/// of node `p` (0 and 1 are the terminals, every variable below `atoms`).
-pub(crate) fn from_nodes(
-    atoms: usize,
-    root: u32,
-    node: impl Fn(u32) -> (u16, u32, u32),
-) -> Letters {
-    Letters(copy_canonical(vars(atoms), root, SparseIndex::default(), node))
+/// Copies diagrams of a [`Manager`] out as [`Letters`], keeping its buffers from one copy to
+/// the next (a copy costs what the diagram costs, and one allocation).
+#[derive(Default)]
+pub(crate) struct Export {
+    /// The copy's index of each manager node, `u32::MAX` where not copied.
+    index: Vec<u32>,
+    /// The nodes the current copy has indexed.
+    copied: Vec<u32>,
+    out: Vec<BddNode>,
+    stack: Vec<(u32, bool)>,
+}
+
+/// [`Export`]'s index during one copy.
+struct ExportIndex<'a> {
+    index: &'a mut Vec<u32>,
+    copied: &'a mut Vec<u32>,
+}
+
+impl NodeIndex for ExportIndex<'_> {
+    fn get(&self, p: u32) -> Option<u32> {
+        Some(self.index[p as usize]).filter(|&i| i != u32::MAX)
+    }
+    fn set(&mut self, p: u32, i: u32) {
+        self.index[p as usize] = i;
+        self.copied.push(p);
+    }
+}
+
+impl Export {
+    /// The set of diagram `f` of `manager`, over `atoms` atoms (its variable i atom i, every
+    /// variable of `f` below `atoms`).
+    pub(crate) fn letters(&mut self, atoms: usize, manager: &Manager, f: u32) -> Letters {
+        if self.index.len() < manager.len() {
+            self.index.resize(manager.len(), u32::MAX);
+        }
+        let mut index = ExportIndex { index: &mut self.index, copied: &mut self.copied };
+        let bdd = copy_canonical(
+            vars(atoms),
+            f,
+            &mut index,
+            |p| (manager.var(p) as u16, manager.low(p), manager.high(p)),
+            (&mut self.out, &mut self.stack),
+        );
+        for p in self.copied.drain(..) {
+            self.index[p as usize] = u32::MAX;
+        }
+        Letters(bdd)
+    }
 }
 
 /// Where [`copy_canonical`] keeps the new index of each node it has copied.
@@ -364,54 +402,26 @@ impl NodeIndex for Vec<u32> {
     }
 }
 
-/// For a small diagram among many nodes: a list searched in order while it is short (most
-/// letter sets have a few nodes), a hash map beyond.
-#[derive(Default)]
-struct SparseIndex {
-    short: Vec<(u32, u32)>,
-    long: FxHashMap<u32, u32>,
-}
-
-/// The most entries [`SparseIndex`] searches in order.
-const SHORT_INDEX: usize = 24;
-
-impl NodeIndex for SparseIndex {
-    fn get(&self, p: u32) -> Option<u32> {
-        if self.long.is_empty() {
-            self.short.iter().find(|&&(q, _)| q == p).map(|&(_, i)| i)
-        } else {
-            self.long.get(&p).copied()
-        }
-    }
-    fn set(&mut self, p: u32, i: u32) {
-        if self.long.is_empty() && self.short.len() < SHORT_INDEX {
-            self.short.push((p, i));
-        } else {
-            if self.long.is_empty() {
-                self.long.extend(self.short.drain(..));
-            }
-            self.long.insert(p, i);
-        }
-    }
-}
-
 /// Copies the diagram below `root` (`node(p)` gives `(var, low, high)`; 0 and 1 are the
 /// terminals) in post-order, high edge first, with `index` empty but for the terminals.
 fn copy_canonical(
     num_vars: u16,
     root: u32,
-    mut index: impl NodeIndex,
+    index: &mut impl NodeIndex,
     node: impl Fn(u32) -> (u16, u32, u32),
+    (out, stack): (&mut Vec<BddNode>, &mut Vec<(u32, bool)>),
 ) -> Bdd {
     let zero = BddNode::mk_zero(num_vars);
     let one = BddNode::mk_one(num_vars);
     if root == ZERO {
         return Bdd::from_nodes(&[zero]).expect("the false diagram");
     }
-    let mut out = vec![zero, one];
+    out.clear();
+    out.extend([zero, one]);
     index.set(ZERO, 0);
     index.set(ONE, 1);
-    let mut stack = vec![(root, false)];
+    stack.clear();
+    stack.push((root, false));
     while let Some((p, expanded)) = stack.pop() {
         if index.get(p).is_some() {
             continue;
@@ -429,7 +439,7 @@ fn copy_canonical(
             stack.push((hi, false));
         }
     }
-    Bdd::from_nodes(&out).expect("a well-formed diagram")
+    Bdd::from_nodes(out).expect("a well-formed diagram")
 }
 
 #[cfg(test)]

@@ -72,7 +72,11 @@ pub struct Automaton {
 impl Automaton {
     /// The automaton of a DFA, minimised and canonically numbered first.
     pub fn new(dfa: &Dfa) -> Automaton {
-        let dfa::Minimal { dfa, bdd, labels } = dfa.minimize_labelled();
+        Automaton::of_minimal(dfa.minimize_labelled())
+    }
+
+    fn of_minimal(minimal: dfa::Minimal) -> Automaton {
+        let dfa::Minimal { dfa, bdd, labels } = minimal;
         let mut edges = Vec::with_capacity(dfa.edge_count());
         let mut guards = Guards::with_manager(dfa.atoms(), bdd);
         for s in 0..dfa.len() as u32 {
@@ -283,8 +287,9 @@ pub fn compile_task(spec: &Spec, task: TaskId, max_states: usize) -> Result<Task
     let mut atoms = spec.task(task).atoms();
     atoms.sort();
     check_atoms(spec, task, atoms.len())?;
-    let dfa = translate(&spec.task(task).formula, &atoms, &Limits::new(max_states))?;
-    Ok(TaskAutomaton { atoms, automaton: Automaton::new(&dfa) })
+    let dfa =
+        translate::translate_symbolic(&spec.task(task).formula, &atoms, &Limits::new(max_states))?;
+    Ok(TaskAutomaton { atoms, automaton: Automaton::of_minimal(dfa.minimize()) })
 }
 
 /// How a [`product`] accepts.

@@ -43,8 +43,7 @@ use std::collections::HashMap;
 use rustc_hash::FxHashMap;
 
 use super::bdd::{Manager, FALSE, TRUE};
-use super::dfa::Dfa;
-use super::letters::Letters;
+use super::dfa::{Dfa, Symbolic};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, Formula, Node};
@@ -59,17 +58,28 @@ const MAX_IMPLICATION_CHECKS: usize = 2000;
 /// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised,
 /// within `limits`.
 pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<Dfa> {
+    Ok(translate_symbolic(formula, atoms, limits)?.to_dfa())
+}
+
+/// [`translate`], with the edges' letters left as diagrams of the translator's manager.
+pub(crate) fn translate_symbolic(
+    formula: &Formula,
+    atoms: &[Atom],
+    limits: &Limits,
+) -> Result<Symbolic> {
     let mut t = Translator::new(atoms);
     let initial = t.state_of(formula)?;
     let mut ids: FxHashMap<u32, u32> = FxHashMap::default();
     let mut states = vec![initial];
     ids.insert(initial, 0);
     let mut out = Vec::new();
+    // the state whose edges last went to each state, and where that edge is
+    let mut slot: Vec<(u32, usize)> = Vec::new();
     let mut i = 0;
     while i < states.len() {
         limits.check(states.len(), states.len() - i)?;
         let expansion = t.expand_state(states[i])?;
-        let mut edges = Vec::new();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
         for (class, next) in t.classes(expansion) {
             let next = t.simplify(next);
             let next = t.drop_exists(next);
@@ -83,13 +93,24 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
                     id
                 }
             };
-            edges.push((id, t.letters(class)));
+            // two cuts may simplify to one state: their classes are joined
+            if slot.len() <= id as usize {
+                slot.resize(states.len(), (u32::MAX, 0));
+            }
+            match slot[id as usize] {
+                (from, k) if from == i as u32 => edges[k].1 = t.bdd.or(edges[k].1, class),
+                _ => {
+                    slot[id as usize] = (i as u32, edges.len());
+                    edges.push((id, class));
+                }
+            }
         }
+        edges.sort_unstable_by_key(|&(target, _)| target);
         out.push(edges);
         i += 1;
     }
     let accepting = states.iter().map(|&s| s == TRUE).collect();
-    Ok(Dfa::new(atoms.len(), out, accepting))
+    Ok(Symbolic { atoms: atoms.len(), bdd: t.bdd, out, accepting })
 }
 
 /// An obligation: a BDD variable of the translation.
@@ -555,21 +576,17 @@ impl Translator {
         out
     }
 
-    /// A letter class (a diagram over the atoms) as a set of letters.
-    fn letters(&self, class: u32) -> Letters {
-        Letters::from_manager(self.atoms, &self.bdd, class)
-    }
-
     /// `exists` dropped where another obligation stands beside it: writing the state as
     /// `exists & a | b` (a, b monotone, without `exists`), every satisfying assignment of `a`
     /// other than the constant `true` sets some obligation, which needs the next position
     /// anyway, so the state is `a | b` = `a` unless `a` is `true`.
+    ///
+    /// `exists` is the first obligation, so a state that depends on it tests it at its root.
     fn drop_exists(&mut self, state: u32) -> u32 {
-        let var = self.var(self.exists);
-        if !self.bdd.depends_on(state, var) {
+        if Manager::is_terminal(state) || self.bdd.var(state) != self.var(self.exists) {
             return state;
         }
-        let with = self.bdd.restrict(state, &[(var, true)]);
+        let with = self.bdd.high(state);
         if with == TRUE {
             state
         } else {
