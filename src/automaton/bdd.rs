@@ -61,11 +61,6 @@ impl Manager {
         }
     }
 
-    /// The number of nodes (terminals included): every node id is below it.
-    pub(crate) fn len(&self) -> usize {
-        self.nodes.len()
-    }
-
     /// The variable tested at node `f` (`u32::MAX` at the terminals).
     pub(crate) fn var(&self, f: u32) -> u32 {
         self.nodes[f as usize].0
@@ -282,22 +277,23 @@ impl Manager {
     }
 
     /// The nodes reachable from `f`, children before parents (so `f` last), not descending
-    /// below the nodes where `is_leaf` holds (terminals must be leaves); with each node's place
-    /// in that order. Among siblings the high child's part comes first.
+    /// below the nodes where `is_leaf` holds (terminals must be leaves); `place` is cleared and
+    /// given each node's place in that order. Among siblings the high child's part comes first.
     pub(crate) fn post_order(
         &self,
         f: u32,
         is_leaf: impl Fn(u32) -> bool,
-    ) -> (Vec<u32>, FxHashMap<u32, usize>) {
+        place: &mut NodeMap,
+    ) -> Vec<u32> {
         let mut order = Vec::new();
-        let mut place: FxHashMap<u32, usize> = FxHashMap::default();
+        place.clear();
         let mut stack = vec![(f, false)];
         while let Some((p, expanded)) = stack.pop() {
-            if place.contains_key(&p) {
+            if place.get(p).is_some() {
                 continue;
             }
             if expanded || is_leaf(p) {
-                place.insert(p, order.len());
+                place.insert(p, order.len() as u32);
                 order.push(p);
             } else {
                 stack.push((p, true));
@@ -305,7 +301,7 @@ impl Manager {
                 stack.push((self.high(p), false));
             }
         }
-        (order, place)
+        order
     }
 
     /// The variables `f` depends on, in increasing order.
@@ -415,6 +411,41 @@ impl Manager {
             r
         }
         walk(self, f, care, value, &mut FxHashMap::default())
+    }
+}
+
+/// A map from the nodes of a manager to numbers, kept from one walk to the next: it is a table
+/// indexed by node id, and clearing it costs what was inserted since the last clear.
+#[derive(Default)]
+pub(crate) struct NodeMap {
+    /// Each node's number, `u32::MAX` where absent.
+    value: Vec<u32>,
+    /// The nodes inserted since the last clear.
+    keys: Vec<u32>,
+}
+
+impl NodeMap {
+    /// The number of node `p`, if it has one.
+    pub(crate) fn get(&self, p: u32) -> Option<u32> {
+        self.value.get(p as usize).copied().filter(|&v| v != u32::MAX)
+    }
+
+    /// Gives node `p` the number `v` (below `u32::MAX`).
+    pub(crate) fn insert(&mut self, p: u32, v: u32) {
+        if self.value.len() <= p as usize {
+            self.value.resize((p as usize + 1).next_power_of_two(), u32::MAX);
+        }
+        if self.value[p as usize] == u32::MAX {
+            self.keys.push(p);
+        }
+        self.value[p as usize] = v;
+    }
+
+    /// Removes every node.
+    pub(crate) fn clear(&mut self) {
+        for p in self.keys.drain(..) {
+            self.value[p as usize] = u32::MAX;
+        }
     }
 }
 

@@ -14,7 +14,7 @@
 use biodivine_lib_bdd::{Bdd, BddNode, BddPointer, BddVariable};
 use rustc_hash::FxHashMap;
 
-use super::bdd::Manager;
+use super::bdd::{Manager, NodeMap};
 
 /// A set of letters over a fixed number of atoms.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -340,27 +340,18 @@ impl Builder {
 /// the next (a copy costs what the diagram costs, and one allocation).
 #[derive(Default)]
 pub(crate) struct Export {
-    /// The copy's index of each manager node, `u32::MAX` where not copied.
-    index: Vec<u32>,
-    /// The nodes the current copy has indexed.
-    copied: Vec<u32>,
+    /// The copy's index of each manager node copied so far.
+    index: NodeMap,
     out: Vec<BddNode>,
     stack: Vec<(u32, bool)>,
 }
 
-/// [`Export`]'s index during one copy.
-struct ExportIndex<'a> {
-    index: &'a mut Vec<u32>,
-    copied: &'a mut Vec<u32>,
-}
-
-impl NodeIndex for ExportIndex<'_> {
+impl NodeIndex for NodeMap {
     fn get(&self, p: u32) -> Option<u32> {
-        Some(self.index[p as usize]).filter(|&i| i != u32::MAX)
+        NodeMap::get(self, p)
     }
     fn set(&mut self, p: u32, i: u32) {
-        self.index[p as usize] = i;
-        self.copied.push(p);
+        self.insert(p, i);
     }
 }
 
@@ -368,20 +359,14 @@ impl Export {
     /// The set of diagram `f` of `manager`, over `atoms` atoms (its variable i atom i, every
     /// variable of `f` below `atoms`).
     pub(crate) fn letters(&mut self, atoms: usize, manager: &Manager, f: u32) -> Letters {
-        if self.index.len() < manager.len() {
-            self.index.resize(manager.len(), u32::MAX);
-        }
-        let mut index = ExportIndex { index: &mut self.index, copied: &mut self.copied };
+        self.index.clear();
         let bdd = copy_canonical(
             vars(atoms),
             f,
-            &mut index,
+            &mut self.index,
             |p| (manager.var(p) as u16, manager.low(p), manager.high(p)),
             (&mut self.out, &mut self.stack),
         );
-        for p in self.copied.drain(..) {
-            self.index[p as usize] = u32::MAX;
-        }
         Letters(bdd)
     }
 }

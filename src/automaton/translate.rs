@@ -42,7 +42,7 @@ use std::collections::HashMap;
 
 use rustc_hash::FxHashMap;
 
-use super::bdd::{Manager, FALSE, TRUE};
+use super::bdd::{Manager, NodeMap, FALSE, TRUE};
 use super::dfa::{Dfa, Symbolic};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
@@ -143,6 +143,8 @@ struct Translator {
     by_addr: FxHashMap<usize, u32>,
     /// Formulas whose addresses key `by_addr`.
     keep_alive: Vec<Formula>,
+    /// Scratch space of the walks over expansions.
+    place: NodeMap,
 }
 
 impl Translator {
@@ -161,6 +163,7 @@ impl Translator {
             implication_memo: FxHashMap::default(),
             by_addr: FxHashMap::default(),
             keep_alive: Vec::new(),
+            place: NodeMap::default(),
         };
         t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
         t
@@ -311,17 +314,21 @@ impl Translator {
     /// atoms' part of the diagram rebuilt over the simplified cuts, in one pass.
     fn simplify_successors(&mut self, expansion: u32) -> u32 {
         let n = self.atoms as u32;
-        let (order, place) = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n);
-        let mut image = Vec::with_capacity(order.len());
+        let mut place = std::mem::take(&mut self.place);
+        let order = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut place);
+        let mut image: Vec<u32> = Vec::with_capacity(order.len());
         for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
             let node = if var >= n {
                 self.simplify(p)
             } else {
-                self.bdd.mk(var, image[place[&low]], image[place[&high]])
+                let image_of = |q: u32| image[place.get(q).expect("placed") as usize];
+                let (low, high) = (image_of(low), image_of(high));
+                self.bdd.mk(var, low, high)
             };
             image.push(node);
         }
+        self.place = place;
         *image.last().expect("the expansion comes last")
     }
 
@@ -505,7 +512,8 @@ impl Translator {
         }
         // the atoms' nodes in post-order (children first, so the root last), their children
         // by index, and the cuts in walk order
-        let (order, place) = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n);
+        let order = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut self.place);
+        let place = |q: u32| self.place.get(q).expect("placed") as usize;
         let mut local: Vec<u32> = Vec::with_capacity(order.len());
         let mut nodes: Vec<(u32, u32, u32)> = Vec::new();
         let mut cuts: Vec<u32> = Vec::new();
@@ -516,7 +524,7 @@ impl Translator {
                 cuts.push(p);
             } else {
                 local.push(nodes.len() as u32);
-                nodes.push((var, local[place[&low]], local[place[&high]]));
+                nodes.push((var, local[place(low)], local[place(high)]));
             }
         }
         // parents of each node and cut (cut c is key nodes.len() + c), as one flat list
