@@ -44,13 +44,13 @@ pub const FUNCTIONS: &[(&str, usize, usize)] = &[
 /// # Ok::<(), tlc::Error>(())
 /// ```
 pub fn parse_spec(source: &Arc<Source>) -> Result<SpecAst> {
-    let p = Parser { source, depth: Cell::new(0) };
+    let p = Parser { source, depth: Cell::new(0), last: Cell::new(None) };
     p.finish(p.spec(source.text()))
 }
 
 /// Parses a bare formula (`tlc check -e 'F a & F b'`): the whole text is one formula.
 pub fn parse_formula(source: &Arc<Source>) -> Result<FormulaAst> {
-    let p = Parser { source, depth: Cell::new(0) };
+    let p = Parser { source, depth: Cell::new(0), last: Cell::new(None) };
     let result = p.formula(source.text()).and_then(|(rest, f)| {
         let (tok, _, _) = p.peek(rest)?;
         match tok {
@@ -75,6 +75,9 @@ type Next<'a> = (Tok<'a>, Span, In<'a>);
 struct Parser<'a> {
     source: &'a Arc<Source>,
     depth: Cell<usize>,
+    /// The last token [`peek`](Self::peek) read, by the address and length of the input it read
+    /// it from: each precedence level peeks at the same place for its operator.
+    last: Cell<Option<((*const u8, usize), Next<'a>)>>,
 }
 
 fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
@@ -144,6 +147,18 @@ impl<'a> Parser<'a> {
 
     /// The next token after trivia, its span and the input after it.
     fn peek(&self, i: In<'a>) -> Result<Next<'a>, nom::Err<PErr>> {
+        let at = (i.as_ptr(), i.len());
+        if let Some((last, next)) = self.last.get() {
+            if last == at {
+                return Ok(next);
+            }
+        }
+        let next = self.read_token(i)?;
+        self.last.set(Some((at, next)));
+        Ok(next)
+    }
+
+    fn read_token(&self, i: In<'a>) -> Result<Next<'a>, nom::Err<PErr>> {
         let i = skip_trivia(i).map_err(|rel| {
             let at = self.off(i) + rel;
             self.fatal(
