@@ -51,8 +51,7 @@ use crate::logic::{Atom, Formula, Node};
 /// The most BDD variables of a translation (atoms and obligations together).
 const MAX_VARIABLES: usize = u16::MAX as usize - 2;
 
-/// Implications are looked for between the first this many obligations (each new one is
-/// compared with those before it).
+/// Implications are looked for between the first this many obligations.
 const MAX_IMPLICATION_CHECKS: usize = 2000;
 
 /// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised,
@@ -134,8 +133,12 @@ struct Translator {
     /// Each state's simplified form.
     simplified: FxHashMap<u32, u32>,
     exists: u32,
-    /// Each obligation's direct implications (obligations it implies), by syntactic rules.
-    implies: Vec<Vec<u32>>,
+    /// Each obligation's [signature](Self::signature) (a window's: none, and a constant).
+    signatures: Vec<(u128, bool)>,
+    /// Signatures of formulas by their addresses (each kept alive in `keep_alive`).
+    signature_memo: FxHashMap<usize, (u128, bool)>,
+    /// Whether one obligation implies another, for the pairs asked about so far.
+    pair_implies: FxHashMap<(u32, u32), bool>,
     /// Memo of the syntactic implication check, by the formulas' addresses (every formula it
     /// sees is kept alive by an obligation).
     implication_memo: FxHashMap<(usize, usize), bool>,
@@ -159,7 +162,9 @@ impl Translator {
             state_expansions: FxHashMap::default(),
             simplified: FxHashMap::default(),
             exists: 0,
-            implies: Vec::new(),
+            signatures: Vec::new(),
+            signature_memo: FxHashMap::default(),
+            pair_implies: FxHashMap::default(),
             implication_memo: FxHashMap::default(),
             by_addr: FxHashMap::default(),
             keep_alive: Vec::new(),
@@ -186,27 +191,71 @@ impl Translator {
         }
         self.obligations.push(o.clone());
         self.expansions.push(None);
-        self.implies.push(Vec::new());
-        if let Obligation::Formula(f) = &o {
-            if k as usize <= MAX_IMPLICATION_CHECKS && !matches!(f.node(), Node::Exists) {
-                for i in 0..k {
-                    let Obligation::Formula(g) = self.obligations[i as usize].clone() else {
-                        continue;
-                    };
-                    if i == self.exists {
-                        continue;
-                    }
-                    if self.syntactically_implies(f, &g) {
-                        self.implies[k as usize].push(i);
-                    }
-                    if self.syntactically_implies(&g, f) {
-                        self.implies[i as usize].push(k);
-                    }
-                }
-            }
-        }
+        let signature = match &o {
+            Obligation::Formula(f) => self.signature(f),
+            Obligation::Window(..) => (0, true),
+        };
+        self.signatures.push(signature);
         self.ids.insert(o, k);
         Ok(k)
+    }
+
+    /// The literals of `f` (bit 2i + 1 for atom i negated, 2i for it positive) and whether a
+    /// constant (`true`, `false`, `exists`) occurs in it.
+    fn signature(&mut self, f: &Formula) -> (u128, bool) {
+        if let Some(&s) = self.signature_memo.get(&f.addr()) {
+            return s;
+        }
+        let s = match f.node() {
+            Node::True | Node::False | Node::Exists => (0, true),
+            Node::Lit(l) => (1 << (2 * self.bit[&l.atom] + usize::from(l.negated)), false),
+            Node::And(fs) | Node::Or(fs) => fs.iter().fold((0, false), |(l, c), g| {
+                let (gl, gc) = self.signature(g);
+                (l | gl, c || gc)
+            }),
+            Node::Next(g) | Node::Eventually(g) => self.signature(g),
+            Node::Until(a, b) | Node::Then(a, b) | Node::Window(a, b) => {
+                let ((al, ac), (bl, bc)) = (self.signature(a), self.signature(b));
+                (al | bl, ac || bc)
+            }
+        };
+        self.keep_alive.push(f.clone());
+        self.signature_memo.insert(f.addr(), s);
+        s
+    }
+
+    /// Whether obligation `a` implies obligation `b` by [`syntactically_implies`]; checked
+    /// between the first [`MAX_IMPLICATION_CHECKS`] obligations, other than `exists` and the
+    /// windows, on first use.
+    ///
+    /// Every rule ends where a part of `a` equals a part of `b`, or at a constant, so two
+    /// obligations without a common literal or a constant imply nothing of each other.
+    ///
+    /// [`syntactically_implies`]: Self::syntactically_implies
+    fn obligation_implies(&mut self, a: u32, b: u32) -> bool {
+        if a == b
+            || a.max(b) as usize > MAX_IMPLICATION_CHECKS
+            || a == self.exists
+            || b == self.exists
+        {
+            return false;
+        }
+        let ((la, ca), (lb, cb)) = (self.signatures[a as usize], self.signatures[b as usize]);
+        if la & lb == 0 && !ca && !cb {
+            return false;
+        }
+        if let Some(&r) = self.pair_implies.get(&(a, b)) {
+            return r;
+        }
+        let r = match (&self.obligations[a as usize], &self.obligations[b as usize]) {
+            (Obligation::Formula(f), Obligation::Formula(g)) => {
+                let (f, g) = (f.clone(), g.clone());
+                self.syntactically_implies(&f, &g)
+            }
+            _ => false,
+        };
+        self.pair_implies.insert((a, b), r);
+        r
     }
 
     /// Whether f implies g at every position, by sound syntactic rules (Spot's, in part).
@@ -274,9 +323,8 @@ impl Translator {
                 break;
             }
             for &a in &support {
-                for i in 0..self.implies[a as usize].len() {
-                    let b = self.implies[a as usize][i];
-                    if support.binary_search(&b).is_err() {
+                for &b in &support {
+                    if !self.obligation_implies(a, b) {
                         continue;
                     }
                     let (va, vb) = (self.var(a), self.var(b));
