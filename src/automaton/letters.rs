@@ -359,6 +359,9 @@ impl Export {
     /// The set of diagram `f` of `manager`, over `atoms` atoms (its variable i atom i, every
     /// variable of `f` below `atoms`).
     pub(crate) fn letters(&mut self, atoms: usize, manager: &Manager, f: u32) -> Letters {
+        if let Some(cube) = self.cube(atoms, manager, f) {
+            return cube;
+        }
         self.index.clear();
         let bdd = copy_canonical(
             vars(atoms),
@@ -368,6 +371,38 @@ impl Export {
             (&mut self.out, &mut self.stack),
         );
         Letters(bdd)
+    }
+
+    /// The set of `f` if `f` is a cube (a path with `false` beside every node), laid out as
+    /// [`copy_canonical`] would lay it out (the bottom node first), without an index.
+    fn cube(&mut self, atoms: usize, manager: &Manager, f: u32) -> Option<Letters> {
+        if f == ZERO {
+            return None;
+        }
+        self.stack.clear();
+        let mut p = f;
+        while !Manager::is_terminal(p) {
+            let (low, high) = (manager.low(p), manager.high(p));
+            let positive = match (low, high) {
+                (ZERO, _) => true,
+                (_, ZERO) => false,
+                _ => return None,
+            };
+            self.stack.push((p, positive));
+            p = if positive { high } else { low };
+        }
+        let num_vars = vars(atoms);
+        self.out.clear();
+        self.out.extend([BddNode::mk_zero(num_vars), BddNode::mk_one(num_vars)]);
+        let mut below = BddPointer::from_index(ONE as usize);
+        let zero = BddPointer::from_index(ZERO as usize);
+        for &(p, positive) in self.stack.iter().rev() {
+            let var = BddVariable::from_index(manager.var(p) as usize);
+            let (low, high) = if positive { (zero, below) } else { (below, zero) };
+            below = BddPointer::from_index(self.out.len());
+            self.out.push(BddNode::mk_node(var, low, high));
+        }
+        Some(Letters(Bdd::from_nodes(&self.out).expect("a well-formed diagram")))
     }
 }
 
@@ -452,6 +487,31 @@ mod tests {
         }
         assert_eq!(direct.count(), (0..32).filter(|&l| f(l)).count() as u128);
         assert_eq!(direct.min_letter(), (0..32).find(|&l| f(l)));
+    }
+
+    #[test]
+    fn exported_diagrams_equal_the_sets_built_here() {
+        use crate::automaton::bdd::FALSE;
+        let n = 5;
+        let mut m = Manager::new();
+        let mut export = Export::default();
+        for (care, value) in [(0b10110, 0b00100), (0, 0), (0b11111, 0b10101), (1, 0), (16, 16)] {
+            let f = m.cube(care, value);
+            assert_eq!(
+                export.letters(n, &m, f),
+                Letters::cube(n, care, value),
+                "{care:b} {value:b}"
+            );
+        }
+        // (x0 & !x2) | x3 is not a cube
+        let a = m.cube(0b101, 0b001);
+        let b = m.literal(3, true);
+        let f = m.or(a, b);
+        let expect = Letters::from_fn(n, |l| (l & 1 == 1 && l & 4 == 0) || l & 8 != 0);
+        assert_eq!(export.letters(n, &m, f), expect);
+        assert_eq!(export.letters(n, &m, FALSE), Letters::none(n));
+        let g = m.and(f, a);
+        assert_eq!(export.letters(n, &m, g), Letters::cube(n, 0b101, 0b001));
     }
 
     #[test]
