@@ -2,7 +2,9 @@
 //! composition of several DFAs (products and hierarchies), and the determinisation of imports.
 //!
 //! Every edge carries a [`Letters`] diagram, so no operation here enumerates the 2^atoms
-//! letters: the cost follows the states and edges.
+//! letters: the cost follows the states and edges. The translation's DFA comes as a
+//! [`Symbolic`] one instead, its edges diagrams of the translator's own manager, and is
+//! minimised on those, so its letter sets are copied out once, for the minimal DFA's edges.
 
 use std::collections::VecDeque;
 
