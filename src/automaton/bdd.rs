@@ -39,6 +39,9 @@ pub(crate) struct Manager {
     /// The smallest satisfying valuation of each node, once asked for (see
     /// [`min_letter`](Self::min_letter)): `None` until then.
     min_letters: Vec<Option<Option<u64>>>,
+    /// Scratch space of [`restrict`](Self::restrict) and [`support`](Self::support), empty
+    /// between calls.
+    scratch: NodeMap,
 }
 
 /// The computed table's smallest size.
@@ -58,6 +61,7 @@ impl Manager {
             unique: vec![0; 1 << 10],
             computed: vec![(0, 0, 0, 0); MIN_COMPUTED],
             min_letters: Vec::new(),
+            scratch: NodeMap::default(),
         }
     }
 
@@ -240,10 +244,12 @@ impl Manager {
         let Some(&(last, _)) = values.last() else {
             return f;
         };
-        let mut memo: FxHashMap<u32, u32> = FxHashMap::default();
+        // each node's image, in the manager's scratch map (taken out while `mk` runs)
+        let mut memo = std::mem::take(&mut self.scratch);
+        memo.clear();
         let mut stack = vec![(f, false)];
         while let Some((g, expanded)) = stack.pop() {
-            if memo.contains_key(&g) {
+            if memo.get(g).is_some() {
                 continue;
             }
             let (v, low, high) = self.nodes[g as usize];
@@ -253,10 +259,8 @@ impl Manager {
             }
             if let Ok(i) = values.binary_search_by_key(&v, |&(var, _)| var) {
                 let child = if values[i].1 { high } else { low };
-                match memo.get(&child) {
-                    Some(&r) => {
-                        memo.insert(g, r);
-                    }
+                match memo.get(child) {
+                    Some(r) => memo.insert(g, r),
                     None => {
                         stack.push((g, true));
                         stack.push((child, false));
@@ -264,16 +268,23 @@ impl Manager {
                 }
                 continue;
             }
-            if expanded || (memo.contains_key(&low) && memo.contains_key(&high)) {
-                let r = self.mk(v, memo[&low], memo[&high]);
-                memo.insert(g, r);
-            } else {
-                stack.push((g, true));
-                stack.push((low, false));
-                stack.push((high, false));
+            match (memo.get(low), memo.get(high)) {
+                (Some(lo), Some(hi)) => {
+                    let r = self.mk(v, lo, hi);
+                    memo.insert(g, r);
+                }
+                _ if expanded => unreachable!("children are done before their parent"),
+                _ => {
+                    stack.push((g, true));
+                    stack.push((low, false));
+                    stack.push((high, false));
+                }
             }
         }
-        memo[&f]
+        let r = memo.get(f).expect("the root is done");
+        memo.clear();
+        self.scratch = memo;
+        r
     }
 
     /// The nodes reachable from `f`, children before parents (so `f` last), not descending
@@ -305,19 +316,22 @@ impl Manager {
     }
 
     /// The variables `f` depends on, in increasing order.
-    pub(crate) fn support(&self, f: u32) -> Vec<u32> {
-        let mut seen = rustc_hash::FxHashSet::default();
+    pub(crate) fn support(&mut self, f: u32) -> Vec<u32> {
+        let mut seen = std::mem::take(&mut self.scratch);
         let mut vars = Vec::new();
         let mut stack = vec![f];
         while let Some(g) = stack.pop() {
-            if Self::is_terminal(g) || !seen.insert(g) {
+            if Self::is_terminal(g) || seen.get(g).is_some() {
                 continue;
             }
+            seen.insert(g, 0);
             let (v, low, high) = self.nodes[g as usize];
             vars.push(v);
             stack.push(low);
             stack.push(high);
         }
+        seen.clear();
+        self.scratch = seen;
         vars.sort_unstable();
         vars.dedup();
         vars
