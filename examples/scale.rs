@@ -14,7 +14,7 @@
 //! composition and the corpus throughput, `--random` only the random rows, and
 //! `--formula F [--max-states N]` times one formula.
 
-use std::process::{Command, Stdio};
+use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use rand::{Rng, SeedableRng};
@@ -188,17 +188,8 @@ fn time_in_child(formula: &str, max_states: usize, limit: Duration) -> Outcome {
         .stderr(Stdio::null())
         .spawn();
     let Ok(mut child) = spawned else { return Outcome::OverStates };
-    let start = Instant::now();
-    loop {
-        match child.try_wait() {
-            Ok(Some(_)) => break,
-            Ok(None) if start.elapsed() <= limit => std::thread::sleep(Duration::from_millis(5)),
-            _ => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return Outcome::OverTime;
-            }
-        }
+    if wait_with_limit(&mut child, limit).is_none() {
+        return Outcome::OverTime;
     }
     let mut out = String::new();
     let _ = child.stdout.take().map(|mut o| std::io::Read::read_to_string(&mut o, &mut out));
@@ -214,16 +205,24 @@ fn time_in_child(formula: &str, max_states: usize, limit: Duration) -> Outcome {
 fn run_with_limit(mut cmd: Command, limit: Duration) -> Option<f64> {
     let start = Instant::now();
     let mut child = cmd.stdout(Stdio::null()).stderr(Stdio::null()).spawn().ok()?;
+    let status = wait_with_limit(&mut child, limit)?;
+    status.success().then(|| start.elapsed().as_secs_f64())
+}
+
+/// Waits for `child`, killing it once `limit` has passed: its exit status, or `None` if it
+/// was stopped.
+fn wait_with_limit(child: &mut std::process::Child, limit: Duration) -> Option<ExitStatus> {
+    let start = Instant::now();
     loop {
-        if let Some(status) = child.try_wait().ok()? {
-            return status.success().then(|| start.elapsed().as_secs_f64());
+        match child.try_wait() {
+            Ok(Some(status)) => return Some(status),
+            Ok(None) if start.elapsed() <= limit => std::thread::sleep(Duration::from_millis(5)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return None;
+            }
         }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
     }
 }
 

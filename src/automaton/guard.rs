@@ -452,11 +452,14 @@ const ESSENTIAL_CHECK: usize = 32;
 /// Whether no cube is covered by the others.
 fn all_essential(cubes: &[Cube]) -> bool {
     let mut others = Vec::with_capacity(cubes.len());
-    (0..cubes.len()).all(|i| {
-        others.clear();
-        others.extend(cubes.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &d)| d));
-        !covers_cube(&others, cubes[i])
-    })
+    (0..cubes.len()).all(|i| !covered_by_the_others(cubes, i, &mut others))
+}
+
+/// Whether the cubes other than `cubes[i]` cover it (`others` is scratch space).
+fn covered_by_the_others(cubes: &[Cube], i: usize, others: &mut Vec<Cube>) -> bool {
+    others.clear();
+    others.extend(cubes.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &d)| d));
+    covers_cube(others, cubes[i])
 }
 
 /// Drops, from the last to the first, every cube that the others cover (the cubes before it,
@@ -466,10 +469,7 @@ fn drop_redundant(mut cubes: Vec<Cube>) -> Vec<Cube> {
     let mut rest = Vec::with_capacity(cubes.len());
     while i > 0 {
         i -= 1;
-        let c = cubes[i];
-        rest.clear();
-        rest.extend(cubes.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &d)| d));
-        if covers_cube(&rest, c) {
+        if covered_by_the_others(&cubes, i, &mut rest) {
             cubes.remove(i);
         }
     }

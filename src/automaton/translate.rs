@@ -137,8 +137,6 @@ struct Translator {
     signatures: Vec<(u128, bool)>,
     /// Signatures of formulas by their addresses (each kept alive in `keep_alive`).
     signature_memo: FxHashMap<usize, (u128, bool)>,
-    /// Whether one obligation implies another, for the pairs asked about so far.
-    pair_implies: FxHashMap<(u32, u32), bool>,
     /// Memo of the syntactic implication check, by the formulas' addresses (every formula it
     /// sees is kept alive by an obligation).
     implication_memo: FxHashMap<(usize, usize), bool>,
@@ -164,7 +162,6 @@ impl Translator {
             exists: 0,
             signatures: Vec::new(),
             signature_memo: FxHashMap::default(),
-            pair_implies: FxHashMap::default(),
             implication_memo: FxHashMap::default(),
             by_addr: FxHashMap::default(),
             keep_alive: Vec::new(),
@@ -226,7 +223,7 @@ impl Translator {
 
     /// Whether obligation `a` implies obligation `b` by [`syntactically_implies`]; checked
     /// between the first [`MAX_IMPLICATION_CHECKS`] obligations, other than `exists` and the
-    /// windows, on first use.
+    /// windows (memoised by `syntactically_implies`).
     ///
     /// Every rule ends where a part of `a` equals a part of `b`, or at a constant, so two
     /// obligations without a common literal or a constant imply nothing of each other.
@@ -244,18 +241,13 @@ impl Translator {
         if la & lb == 0 && !ca && !cb {
             return false;
         }
-        if let Some(&r) = self.pair_implies.get(&(a, b)) {
-            return r;
-        }
-        let r = match (&self.obligations[a as usize], &self.obligations[b as usize]) {
+        match (&self.obligations[a as usize], &self.obligations[b as usize]) {
             (Obligation::Formula(f), Obligation::Formula(g)) => {
                 let (f, g) = (f.clone(), g.clone());
                 self.syntactically_implies(&f, &g)
             }
             _ => false,
-        };
-        self.pair_implies.insert((a, b), r);
-        r
+        }
     }
 
     /// Whether f implies g at every position, by sound syntactic rules (Spot's, in part).

@@ -44,13 +44,13 @@ pub const FUNCTIONS: &[(&str, usize, usize)] = &[
 /// # Ok::<(), tlc::Error>(())
 /// ```
 pub fn parse_spec(source: &Arc<Source>) -> Result<SpecAst> {
-    let p = Parser { source, depth: Cell::new(0), last: Cell::new(None) };
+    let p = Parser::new(source);
     p.finish(p.spec(source.text()))
 }
 
 /// Parses a bare formula (`tlc check -e 'F a & F b'`): the whole text is one formula.
 pub fn parse_formula(source: &Arc<Source>) -> Result<FormulaAst> {
-    let p = Parser { source, depth: Cell::new(0), last: Cell::new(None) };
+    let p = Parser::new(source);
     let result = p.formula(source.text()).and_then(|(rest, f)| {
         let (tok, _, _) = p.peek(rest)?;
         match tok {
@@ -91,6 +91,10 @@ fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
 }
 
 impl<'a> Parser<'a> {
+    fn new(source: &'a Arc<Source>) -> Parser<'a> {
+        Parser { source, depth: Cell::new(0), last: Cell::new(None) }
+    }
+
     fn src(&self) -> &'a str {
         self.source.text()
     }
