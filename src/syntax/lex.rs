@@ -1,15 +1,8 @@
-//! Tokens of the spec language, recognised with nom.
+//! Tokens of the spec language, read byte by byte (this is the parser's innermost loop).
 //!
 //! Trivia (whitespace, `// line` and `/* block */` comments) is skipped before every token.
 //! Identifiers are ASCII (`[A-Za-z_][A-Za-z0-9_]*`) and read by maximal munch, so `Fa` is a name
 //! while `F a` and `F(a)` are the eventually operator applied to `a`.
-
-use nom::branch::alt;
-use nom::bytes::complete::{tag, take_while};
-use nom::character::complete::{multispace1, satisfy};
-use nom::combinator::{recognize, value};
-use nom::sequence::pair;
-use nom::{IResult, Parser};
 
 /// Operators, punctuation and word tokens.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -163,15 +156,14 @@ impl Tok<'_> {
     }
 }
 
-type LexResult<'a, T> = IResult<&'a str, T, ()>;
-
 /// Skips whitespace and comments. Returns `Err(offset_of_comment)` for an unclosed `/*`, with
 /// the offset measured from the start of `input`.
 pub fn skip_trivia(mut input: &str) -> Result<&str, usize> {
     let start_len = input.len();
     loop {
-        if let Ok((rest, _)) = multispace1::<&str, ()>(input) {
-            input = rest;
+        let unblanked = input.trim_start_matches([' ', '\t', '\n', '\r']);
+        if unblanked.len() < input.len() {
+            input = unblanked;
         } else if let Some(rest) = input.strip_prefix("//") {
             input = rest.find('\n').map_or("", |n| &rest[n..]);
         } else if let Some(rest) = input.strip_prefix("/*") {
@@ -185,52 +177,68 @@ pub fn skip_trivia(mut input: &str) -> Result<&str, usize> {
     }
 }
 
-fn symbol(input: &str) -> LexResult<'_, Sym> {
-    alt((
-        alt((
-            value(Sym::Implies, alt((tag("->"), tag("=>"), tag("→"), tag("⇒")))),
-            value(Sym::Or, alt((tag("||"), tag("|"), tag("∨")))),
-            value(Sym::And, alt((tag("&&"), tag("&"), tag("∧")))),
-            value(Sym::Not, alt((tag("!"), tag("¬")))),
-            value(Sym::Eventually, tag("◇")),
-            value(Sym::Next, tag("○")),
-            value(Sym::Always, tag("□")),
-            value(Sym::True, tag("⊤")),
-            value(Sym::False, tag("⊥")),
-        )),
-        alt((
-            value(Sym::Le, tag("<=")),
-            value(Sym::Lt, tag("<")),
-            value(Sym::Ge, tag(">=")),
-            value(Sym::Gt, tag(">")),
-            value(Sym::LParen, tag("(")),
-            value(Sym::RParen, tag(")")),
-            value(Sym::Comma, tag(",")),
-            value(Sym::Semi, tag(";")),
-            value(Sym::Assign, tag("=")),
-            value(Sym::Plus, tag("+")),
-            value(Sym::Minus, tag("-")),
-            value(Sym::Star, tag("*")),
-            value(Sym::Slash, tag("/")),
-        )),
-    ))
-    .parse(input)
+/// The non-ASCII spellings of operators.
+const UNICODE_SYMBOLS: &[(&str, Sym)] = &[
+    ("→", Sym::Implies),
+    ("⇒", Sym::Implies),
+    ("∨", Sym::Or),
+    ("∧", Sym::And),
+    ("¬", Sym::Not),
+    ("◇", Sym::Eventually),
+    ("○", Sym::Next),
+    ("□", Sym::Always),
+    ("⊤", Sym::True),
+    ("⊥", Sym::False),
+];
+
+fn symbol(input: &str) -> Option<(Sym, &str)> {
+    let bytes = input.as_bytes();
+    let second = bytes.get(1).copied();
+    let (sym, len) = match (*bytes.first()?, second) {
+        (b'-' | b'=', Some(b'>')) => (Sym::Implies, 2),
+        (b'|', Some(b'|')) => (Sym::Or, 2),
+        (b'|', _) => (Sym::Or, 1),
+        (b'&', Some(b'&')) => (Sym::And, 2),
+        (b'&', _) => (Sym::And, 1),
+        (b'!', _) => (Sym::Not, 1),
+        (b'<', Some(b'=')) => (Sym::Le, 2),
+        (b'<', _) => (Sym::Lt, 1),
+        (b'>', Some(b'=')) => (Sym::Ge, 2),
+        (b'>', _) => (Sym::Gt, 1),
+        (b'(', _) => (Sym::LParen, 1),
+        (b')', _) => (Sym::RParen, 1),
+        (b',', _) => (Sym::Comma, 1),
+        (b';', _) => (Sym::Semi, 1),
+        (b'=', _) => (Sym::Assign, 1),
+        (b'+', _) => (Sym::Plus, 1),
+        (b'-', _) => (Sym::Minus, 1),
+        (b'*', _) => (Sym::Star, 1),
+        (b'/', _) => (Sym::Slash, 1),
+        (c, _) if c.is_ascii() => return None,
+        _ => {
+            let &(s, sym) = UNICODE_SYMBOLS.iter().find(|(s, _)| input.starts_with(s))?;
+            (sym, s.len())
+        }
+    };
+    Some((sym, &input[len..]))
 }
 
-fn identifier(input: &str) -> LexResult<'_, &str> {
-    recognize(pair(
-        satisfy(|c| c.is_ascii_alphabetic() || c == '_'),
-        take_while(|c: char| c.is_ascii_alphanumeric() || c == '_'),
-    ))
-    .parse(input)
+/// An identifier, `[A-Za-z_][A-Za-z0-9_]*`, and the input after it.
+fn identifier(input: &str) -> Option<(&str, &str)> {
+    let bytes = input.as_bytes();
+    if !bytes.first().is_some_and(|&c| c.is_ascii_alphabetic() || c == b'_') {
+        return None;
+    }
+    let end = bytes.iter().position(|&c| !(c.is_ascii_alphanumeric() || c == b'_'));
+    Some(input.split_at(end.unwrap_or(bytes.len())))
 }
 
 /// A number-like lexeme: it starts with a digit and runs over everything a number could be made
 /// of, so that `1.2.3` and `3x` are one malformed lexeme rather than several tokens.
-fn number_lexeme(input: &str) -> LexResult<'_, &str> {
+fn number_lexeme(input: &str) -> Option<(&str, &str)> {
     let bytes = input.as_bytes();
     if !bytes.first().is_some_and(u8::is_ascii_digit) {
-        return Err(nom::Err::Error(()));
+        return None;
     }
     let mut end = 0;
     while end < bytes.len() {
@@ -244,7 +252,7 @@ fn number_lexeme(input: &str) -> LexResult<'_, &str> {
             break;
         }
     }
-    Ok((&input[end..], &input[..end]))
+    Some(input.split_at(end))
 }
 
 /// Whether a number lexeme follows `digits ("." digits)? ([eE] [+-]? digits)?`.
@@ -284,16 +292,16 @@ pub fn token(input: &str) -> (Tok<'_>, &str) {
     if input.is_empty() {
         return (Tok::Eof, input);
     }
-    if let Ok((rest, lexeme)) = number_lexeme(input) {
+    if let Some((lexeme, rest)) = number_lexeme(input) {
         return (Tok::Number(lexeme), rest);
     }
-    if let Ok((rest, name)) = identifier(input) {
+    if let Some((name, rest)) = identifier(input) {
         if let Some(&(_, sym)) = RESERVED.iter().find(|(w, _)| *w == name) {
             return (Tok::Sym(sym), rest);
         }
         return (Tok::Ident(name), rest);
     }
-    if let Ok((rest, sym)) = symbol(input) {
+    if let Some((sym, rest)) = symbol(input) {
         return (Tok::Sym(sym), rest);
     }
     let c = input.chars().next().expect("input is not empty");

@@ -4,7 +4,7 @@
 //! doc comments quote the grammar. Every production that is committed (after an operator, a `(`
 //! that opened a formula, a declaration keyword) fails with `nom::Err::Failure`; the only
 //! backtracking is at a formula primary, where `(x + 1 < 3)` and `(a & b)` share a prefix and an
-//! inline comparison is tried first.
+//! inline comparison is tried first (when a comparison operator follows at all).
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -44,21 +44,51 @@ pub const FUNCTIONS: &[(&str, usize, usize)] = &[
 /// # Ok::<(), tlc::Error>(())
 /// ```
 pub fn parse_spec(source: &Arc<Source>) -> Result<SpecAst> {
-    let p = Parser::new(source);
-    p.finish(p.spec(source.text()))
+    parse_with_shortcut(source, |p| p.spec(source.text()))
 }
 
 /// Parses a bare formula (`tlc check -e 'F a & F b'`): the whole text is one formula.
 pub fn parse_formula(source: &Arc<Source>) -> Result<FormulaAst> {
-    let p = Parser::new(source);
-    let result = p.formula(source.text()).and_then(|(rest, f)| {
-        let (tok, _, _) = p.peek(rest)?;
-        match tok {
-            Tok::Eof => Ok((rest, f)),
-            _ => Err(p.expected(rest, "an operator or the end of the formula")),
+    parse_with_shortcut(source, |p| p.whole_formula(source.text()))
+}
+
+/// Runs `parse` with the shortcut of [`Parser::may_compare`]; if that fails, runs it again
+/// without, so that an error is the one of the full grammar.
+///
+/// Where the shortcut skips an inline comparison, no comparison operator follows, so the
+/// attempt could not have succeeded: it fails softly (and the parse goes on as with the
+/// shortcut) or with an error on tokens (`+`, numbers, a call) that no formula without a
+/// comparison contains. A parse that succeeds with the shortcut is therefore the parse without.
+fn parse_with_shortcut<'a, T>(
+    source: &'a Arc<Source>,
+    parse: impl Fn(&Parser<'a>) -> PResult<'a, T>,
+) -> Result<T> {
+    let fast = Parser::new(source, last_comparison(source.text()));
+    match parse(&fast) {
+        Ok((_, v)) => Ok(v),
+        Err(_) => {
+            let full = Parser::new(source, Some(usize::MAX));
+            full.finish(parse(&full))
         }
-    });
-    p.finish(result)
+    }
+}
+
+/// The offset of the last comparison operator of `text`, `None` if it has none, or
+/// `Some(usize::MAX)` when the text does not lex to its end (the parse will fail; no shortcut).
+fn last_comparison(text: &str) -> Option<usize> {
+    let mut last = None;
+    let mut rest = text;
+    loop {
+        let Ok(at) = skip_trivia(rest) else { return Some(usize::MAX) };
+        let (tok, after) = token(at);
+        match tok {
+            Tok::Eof => return last,
+            Tok::Unknown(_) => return Some(usize::MAX),
+            _ if cmp_op(tok).is_some() => last = Some(text.len() - at.len()),
+            _ => {}
+        }
+        rest = after;
+    }
 }
 
 /// A parse failure: something was expected at byte `at`, or a finished error.
@@ -78,6 +108,8 @@ struct Parser<'a> {
     /// The last token [`peek`](Self::peek) read, by the address and length of the input it read
     /// it from: each precedence level peeks at the same place for its operator.
     last: Cell<Option<((*const u8, usize), Next<'a>)>>,
+    /// The offset of the last comparison operator of the source (see [`last_comparison`]).
+    last_comparison: Option<usize>,
 }
 
 fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
@@ -91,8 +123,15 @@ fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
 }
 
 impl<'a> Parser<'a> {
-    fn new(source: &'a Arc<Source>) -> Parser<'a> {
-        Parser { source, depth: Cell::new(0), last: Cell::new(None) }
+    fn new(source: &'a Arc<Source>, last_comparison: Option<usize>) -> Parser<'a> {
+        Parser { source, depth: Cell::new(0), last: Cell::new(None), last_comparison }
+    }
+
+    /// Whether a comparison operator follows `i`: where none does, an inline comparison cannot
+    /// be read and a primary does not try one (a formula such as `((a) | (b))` would otherwise
+    /// be read as arithmetic once per enclosing parenthesis).
+    fn may_compare(&self, i: In<'a>) -> bool {
+        self.last_comparison.is_some_and(|last| last >= self.off(i))
     }
 
     fn src(&self) -> &'a str {
@@ -354,6 +393,15 @@ impl<'a> Parser<'a> {
         Ok((i, Comparison { lhs, op, rhs, span }))
     }
 
+    /// A formula that runs to the end of `i`.
+    fn whole_formula(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
+        let (rest, f) = self.formula(i)?;
+        match self.peek(rest)?.0 {
+            Tok::Eof => Ok((rest, f)),
+            _ => Err(self.expected(rest, "an operator or the end of the formula")),
+        }
+    }
+
     /// `formula := implication`
     fn formula(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
         self.implication(i)
@@ -449,9 +497,11 @@ impl<'a> Parser<'a> {
             Tok::Ident(_) | Tok::Number(_) | Tok::Sym(Sym::LParen | Sym::Minus) => {}
             _ => return Err(self.expected(i, "a formula")),
         }
-        match self.inline_comparison(i) {
-            Err(nom::Err::Error(_)) => {}
-            other => return other,
+        if self.may_compare(i) {
+            match self.inline_comparison(i) {
+                Err(nom::Err::Error(_)) => {}
+                other => return other,
+            }
         }
         match tok {
             Tok::Ident(name) => {
@@ -664,4 +714,57 @@ fn too_deep(source: &Arc<Source>, span: Span) -> Error {
         format!("more than {NEST_LIMIT} levels deep"),
     )
     .with_help("split the formula into tasks, or the expression into constants")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every input parses the same with the shortcut of [`Parser::may_compare`] as without:
+    /// every sequence of up to five tokens from a small alphabet and of up to six from a
+    /// smaller one, and the fixture specs.
+    #[test]
+    fn the_comparison_shortcut_changes_no_parse() {
+        let mut all = Vec::new();
+        for (alphabet, longest) in [
+            (&["a", "x", "1", "(", ")", "&", "F", "<", "+", "-"][..], 5),
+            (&["a", "1", "(", ")", "|", "<"][..], 6),
+        ] {
+            let mut inputs: Vec<String> = vec![String::new()];
+            for _ in 0..longest {
+                inputs = inputs
+                    .iter()
+                    .flat_map(|s| alphabet.iter().map(move |t| format!("{s} {t}")))
+                    .collect();
+                all.extend(inputs.iter().cloned());
+            }
+        }
+        let mut parsed = 0;
+        for text in &all {
+            let src = Source::new("t", text.as_str());
+            let fast = Parser::new(&src, last_comparison(text));
+            let full = Parser::new(&src, Some(usize::MAX));
+            let (a, b) = (fast.whole_formula(text), full.whole_formula(text));
+            match (&a, &b) {
+                (Ok(a), Ok(b)) => {
+                    assert_eq!(a, b, "{text}");
+                    parsed += 1;
+                }
+                (Err(_), Err(_)) => {}
+                _ => panic!("{text}: {a:?} with the shortcut, {b:?} without"),
+            }
+        }
+        assert!(parsed > 300, "only {parsed} of the inputs parse");
+        for spec in [
+            include_str!("../../fixtures/specs/particle.tl"),
+            include_str!("../../fixtures/specs/grid.tl"),
+            include_str!("../../fixtures/specs/avoid_hierarchical.tl"),
+            "var x; pred p = x < 1; task t = ((x + 1) < 3 & (F (p))) | (x > 2);",
+        ] {
+            let src = Source::new("s.tl", spec);
+            let fast = Parser::new(&src, last_comparison(spec));
+            let full = Parser::new(&src, Some(usize::MAX));
+            assert_eq!(fast.spec(spec).unwrap(), full.spec(spec).unwrap());
+        }
+    }
 }
