@@ -42,10 +42,30 @@ pub(crate) struct Manager {
     /// Scratch space of [`restrict`](Self::restrict) and [`support`](Self::support), empty
     /// between calls.
     scratch: NodeMap,
+    /// The stacks of [`apply`](Self::apply) and [`restrict`](Self::restrict), empty between
+    /// calls: most calls are on small diagrams, where allocating them would be most of the cost.
+    frames: Vec<Frame>,
+    results: Vec<u32>,
+    walk: Vec<(u32, bool)>,
+    /// The nodes [`mk`](Self::mk) last returned, direct-mapped by their hash, (variable, low,
+    /// high, id): the same node is often asked for again soon (a class's lower part is the
+    /// same for many classes), and this small table answers it without the cache misses of
+    /// the unique table and the node list. A slot is empty when its variable is `u32::MAX`.
+    recent: Vec<(u32, u32, u32, u32)>,
+}
+
+/// The size of [`Manager`]'s table of recent nodes.
+const RECENT: usize = 1 << 10;
+
+/// A step of [`Manager::apply`]: solve (f, g), or build the node of `var` from the last two
+/// results and cache it as the result of (f, g).
+enum Frame {
+    Call(u32, u32),
+    Build(u32, u32, u32),
 }
 
 /// The computed table's smallest size.
-const MIN_COMPUTED: usize = 1 << 12;
+const MIN_COMPUTED: usize = 1 << 8;
 
 fn mix(a: u32, b: u32, c: u32) -> usize {
     let h = (u64::from(a) << 32 | u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
@@ -62,6 +82,10 @@ impl Manager {
             computed: vec![(0, 0, 0, 0); MIN_COMPUTED],
             min_letters: Vec::new(),
             scratch: NodeMap::default(),
+            frames: Vec::new(),
+            results: Vec::new(),
+            walk: Vec::new(),
+            recent: vec![(u32::MAX, 0, 0, 0); RECENT],
         }
     }
 
@@ -91,19 +115,27 @@ impl Manager {
             return low;
         }
         debug_assert!(self.var(low) > var && self.var(high) > var);
+        let h = mix(var, low, high);
+        let recent = h & (RECENT - 1);
+        let (v, l, r, id) = self.recent[recent];
+        if (v, l, r) == (var, low, high) {
+            return id;
+        }
         let mask = self.unique.len() - 1;
-        let mut i = mix(var, low, high) & mask;
+        let mut i = h & mask;
         loop {
             let id = self.unique[i];
             if id == 0 {
                 break;
             }
             if self.nodes[id as usize] == (var, low, high) {
+                self.recent[recent] = (var, low, high, id);
                 return id;
             }
             i = (i + 1) & mask;
         }
         let id = self.nodes.len() as u32;
+        self.recent[recent] = (var, low, high, id);
         self.nodes.push((var, low, high));
         self.unique[i] = id;
         if self.nodes.len() * 2 > self.unique.len() {
@@ -189,13 +221,10 @@ impl Manager {
     }
 
     fn apply(&mut self, op: Op, f: u32, g: u32) -> u32 {
-        enum Frame {
-            Call(u32, u32),
-            Build(u32, u32, u32),
-        }
         let key = |f: u32, g: u32| if f <= g || op == Op::AndNot { (f, g) } else { (g, f) };
-        let mut stack = vec![Frame::Call(f, g)];
-        let mut results: Vec<u32> = Vec::new();
+        let mut stack = std::mem::take(&mut self.frames);
+        let mut results = std::mem::take(&mut self.results);
+        stack.push(Frame::Call(f, g));
         while let Some(frame) = stack.pop() {
             match frame {
                 Frame::Call(f, g) => {
@@ -225,7 +254,10 @@ impl Manager {
                 }
             }
         }
-        results.pop().expect("the result")
+        let r = results.pop().expect("the result");
+        self.frames = stack;
+        self.results = results;
+        r
     }
 
     /// The cofactors of `f` on `var`, which is at or above `f`'s top variable.
@@ -247,7 +279,8 @@ impl Manager {
         // each node's image, in the manager's scratch map (taken out while `mk` runs)
         let mut memo = std::mem::take(&mut self.scratch);
         memo.clear();
-        let mut stack = vec![(f, false)];
+        let mut stack = std::mem::take(&mut self.walk);
+        stack.push((f, false));
         while let Some((g, expanded)) = stack.pop() {
             if memo.get(g).is_some() {
                 continue;
@@ -284,19 +317,22 @@ impl Manager {
         let r = memo.get(f).expect("the root is done");
         memo.clear();
         self.scratch = memo;
+        self.walk = stack;
         r
     }
 
-    /// The nodes reachable from `f`, children before parents (so `f` last), not descending
-    /// below the nodes where `is_leaf` holds (terminals must be leaves); `place` is cleared and
-    /// given each node's place in that order. Among siblings the high child's part comes first.
+    /// The nodes reachable from `f` into `order`, children before parents (so `f` last), not
+    /// descending below the nodes where `is_leaf` holds (terminals must be leaves); `place` is
+    /// cleared and given each node's place in that order. Among siblings the high child's part
+    /// comes first.
     pub(crate) fn post_order(
         &self,
         f: u32,
         is_leaf: impl Fn(u32) -> bool,
         place: &mut NodeMap,
-    ) -> Vec<u32> {
-        let mut order = Vec::new();
+        order: &mut Vec<u32>,
+    ) {
+        order.clear();
         place.clear();
         let mut stack = vec![(f, false)];
         while let Some((p, expanded)) = stack.pop() {
@@ -312,7 +348,6 @@ impl Manager {
                 stack.push((self.high(p), false));
             }
         }
-        order
     }
 
     /// The variables `f` depends on, in increasing order.
