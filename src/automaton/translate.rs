@@ -146,6 +146,27 @@ struct Translator {
     keep_alive: Vec<Formula>,
     /// Scratch space of the walks over expansions.
     place: NodeMap,
+    /// Buffers of [`classes`](Self::classes).
+    cuts: Cuts,
+}
+
+/// The buffers of [`Translator::classes`], kept from one call to the next (each is cleared
+/// before use): an expansion's atom nodes in post-order, each one's index there among the
+/// atom nodes (or its cut's, marked), the atom nodes by index with their children, the cuts,
+/// the parents of each node and cut, the last cut each node was found above, each node's
+/// image, and the work lists of the upward walk.
+#[derive(Default)]
+struct Cuts {
+    order: Vec<u32>,
+    local: Vec<u32>,
+    nodes: Vec<(u32, u32, u32)>,
+    cuts: Vec<u32>,
+    start: Vec<u32>,
+    parents: Vec<u32>,
+    mark: Vec<u32>,
+    image: Vec<u32>,
+    above: Vec<u32>,
+    up: Vec<usize>,
 }
 
 impl Translator {
@@ -166,6 +187,7 @@ impl Translator {
             by_addr: FxHashMap::default(),
             keep_alive: Vec::new(),
             place: NodeMap::default(),
+            cuts: Cuts::default(),
         };
         t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
         t
@@ -309,8 +331,8 @@ impl Translator {
         }
         let mut s = state;
         'again: loop {
-            let support: Vec<u32> =
-                self.bdd.support(s).into_iter().map(|v| v - self.atoms as u32).collect();
+            let mut support = self.bdd.support(s);
+            support.iter_mut().for_each(|v| *v -= self.atoms as u32);
             if support.len() < 2 {
                 break;
             }
@@ -355,7 +377,8 @@ impl Translator {
     fn simplify_successors(&mut self, expansion: u32) -> u32 {
         let n = self.atoms as u32;
         let mut place = std::mem::take(&mut self.place);
-        let order = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut place);
+        let mut order = Vec::new();
+        self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut place, &mut order);
         let mut image: Vec<u32> = Vec::with_capacity(order.len());
         for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
@@ -517,12 +540,13 @@ impl Translator {
                 continue;
             }
             let (low, high) = (self.bdd.low(p), self.bdd.high(p));
-            let pending: Vec<u32> = [low, high]
-                .into_iter()
-                .filter(|&q| !Manager::is_terminal(q) && !self.state_expansions.contains_key(&q))
-                .collect();
-            if !pending.is_empty() {
-                stack.extend(pending);
+            let depth = stack.len();
+            for q in [low, high] {
+                if !Manager::is_terminal(q) && !self.state_expansions.contains_key(&q) {
+                    stack.push(q);
+                }
+            }
+            if stack.len() > depth {
                 continue;
             }
             stack.pop();
@@ -550,14 +574,16 @@ impl Translator {
         if self.bdd.var(expansion) >= n {
             return vec![(TRUE, expansion)];
         }
+        let Cuts { order, local, nodes, cuts, start, parents, mark, image, above, up } =
+            &mut self.cuts;
         // the atoms' nodes in post-order (children first, so the root last), their children
         // by index, and the cuts in walk order
-        let order = self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut self.place);
+        self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut self.place, order);
         let place = |q: u32| self.place.get(q).expect("placed") as usize;
-        let mut local: Vec<u32> = Vec::with_capacity(order.len());
-        let mut nodes: Vec<(u32, u32, u32)> = Vec::new();
-        let mut cuts: Vec<u32> = Vec::new();
-        for &p in &order {
+        local.clear();
+        nodes.clear();
+        cuts.clear();
+        for &p in order.iter() {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
             if var >= n {
                 local.push(CUT | cuts.len() as u32);
@@ -567,32 +593,36 @@ impl Translator {
                 nodes.push((var, local[place(low)], local[place(high)]));
             }
         }
-        // parents of each node and cut (cut c is key nodes.len() + c), as one flat list
+        // parents of each node and cut (cut c is key nodes.len() + c), as one flat list: those
+        // of key k at parents[start[k]..start[k + 1]]
         let key = |child: u32| match child & CUT {
             0 => child as usize,
             _ => nodes.len() + (child & !CUT) as usize,
         };
-        let mut start = vec![0u32; nodes.len() + cuts.len() + 1];
-        for &(_, lo, hi) in &nodes {
-            start[key(lo) + 1] += 1;
-            start[key(hi) + 1] += 1;
+        start.clear();
+        start.resize(nodes.len() + cuts.len() + 2, 0);
+        for &(_, lo, hi) in nodes.iter() {
+            start[key(lo) + 2] += 1;
+            start[key(hi) + 2] += 1;
         }
-        for k in 1..start.len() {
+        for k in 2..start.len() {
             start[k] += start[k - 1];
         }
-        let mut fill = start.clone();
-        let mut parents = vec![0u32; start[start.len() - 1] as usize];
+        // filled by moving each key's start up one place: start[k + 1] then ends key k
+        parents.clear();
+        parents.resize(2 * nodes.len(), 0);
         for (i, &(_, lo, hi)) in nodes.iter().enumerate() {
             for child in [lo, hi] {
-                parents[fill[key(child)] as usize] = i as u32;
-                fill[key(child)] += 1;
+                let k = key(child) + 1;
+                parents[start[k] as usize] = i as u32;
+                start[k] += 1;
             }
         }
         let parents_of = |k: usize| &parents[start[k] as usize..start[k + 1] as usize];
-        let mut mark = vec![u32::MAX; nodes.len()];
-        let mut image = vec![FALSE; nodes.len()];
-        let mut above: Vec<u32> = Vec::new();
-        let mut up: Vec<usize> = Vec::new();
+        mark.clear();
+        mark.resize(nodes.len(), u32::MAX);
+        image.clear();
+        image.resize(nodes.len(), FALSE);
         let mut out = Vec::with_capacity(cuts.len());
         for (c, &cut) in cuts.iter().enumerate() {
             let c = c as u32;
@@ -608,7 +638,7 @@ impl Translator {
                 }
             }
             above.sort_unstable();
-            for &i in &above {
+            for &i in above.iter() {
                 let (var, lo, hi) = nodes[i as usize];
                 let image_of = |child: u32| match child & CUT {
                     0 if mark[child as usize] == c => image[child as usize],
