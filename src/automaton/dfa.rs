@@ -461,56 +461,62 @@ impl Symbolic {
     }
 
     fn minimize_from(mut self, start: u32) -> Minimal {
+        const NONE: u32 = u32::MAX;
         let reachable = reachable_from(&self.out, start);
         let block_of = self.equivalence(&reachable);
         let bdd = &mut self.bdd;
-        let mut member: FxHashMap<u32, u32> = FxHashMap::default();
+        // a member of each block, and each block's number once numbered; blocks are numbered
+        // breadth-first from the initial state's
+        let mut member = vec![NONE; self.accepting.len()];
         for &s in &reachable {
-            member.entry(block_of[s as usize]).or_insert(s);
+            let b = block_of[s as usize] as usize;
+            if member[b] == NONE {
+                member[b] = s;
+            }
         }
-        // breadth-first numbering of the blocks from the initial state's
-        let mut number: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut number = vec![NONE; self.accepting.len()];
         let mut representative = vec![start];
-        number.insert(block_of[start as usize], 0);
+        number[block_of[start as usize] as usize] = 0;
         let mut out = Vec::new();
         let mut labels = Vec::new();
-        let mut slot: FxHashMap<u32, usize> = FxHashMap::default();
+        // where each block's edge is in `by_block`, valid when `slot_of[b]` is the state at hand
+        let mut slot = vec![(NONE, 0usize); self.accepting.len()];
         let mut export = Export::default();
+        let mut by_block: Vec<(u32, u32)> = Vec::new();
+        let mut keyed: Vec<(u64, u32, u32)> = Vec::new();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
             // the edges into each block joined: (block, label)
-            let mut by_block: Vec<(u32, u32)> = Vec::new();
-            slot.clear();
+            by_block.clear();
             for &(t, l) in &self.out[s as usize] {
                 let b = block_of[t as usize];
-                match slot.get(&b) {
-                    Some(&j) => by_block[j].1 = bdd.or(by_block[j].1, l),
-                    None => {
-                        slot.insert(b, by_block.len());
+                match slot[b as usize] {
+                    (from, j) if from == s => by_block[j].1 = bdd.or(by_block[j].1, l),
+                    _ => {
+                        slot[b as usize] = (s, by_block.len());
                         by_block.push((b, l));
                     }
                 }
             }
-            let mut keyed: Vec<(u64, u32, u32)> = by_block
-                .into_iter()
-                .map(|(b, l)| (bdd.min_letter(l).expect("edges are not empty"), b, l))
-                .collect();
+            keyed.clear();
+            keyed.extend(
+                by_block
+                    .iter()
+                    .map(|&(b, l)| (bdd.min_letter(l).expect("edges are not empty"), b, l)),
+            );
             keyed.sort_unstable_by_key(|&(m, ..)| m);
-            let mut edges = Vec::with_capacity(keyed.len());
-            for (_, b, l) in keyed {
-                let fresh = number.len() as u32;
-                let id = *number.entry(b).or_insert_with(|| {
-                    representative.push(member[&b]);
-                    fresh
-                });
-                edges.push((id, l));
+            let mut edges: Vec<(u32, u32)> = Vec::with_capacity(keyed.len());
+            for &(_, b, l) in &keyed {
+                if number[b as usize] == NONE {
+                    number[b as usize] = representative.len() as u32;
+                    representative.push(member[b as usize]);
+                }
+                edges.push((number[b as usize], l));
             }
             edges.sort_unstable_by_key(|&(t, _)| t);
-            labels.push(edges.iter().map(|&(_, l)| l).collect());
-            out.push(
-                edges.into_iter().map(|(t, l)| (t, export.letters(self.atoms, bdd, l))).collect(),
-            );
+            out.push(edges.iter().map(|&(t, l)| (t, export.letters(self.atoms, bdd, l))).collect());
+            labels.push(edges.into_iter().map(|(_, l)| l).collect());
             i += 1;
         }
         let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
@@ -572,48 +578,61 @@ impl Symbolic {
             in_work[smaller as usize] = true;
             work.push_back(smaller);
         }
-        let mut into: FxHashMap<u32, u32> = FxHashMap::default();
+        // the letters from each predecessor into the splitter, valid where `into_of[s]` is the
+        // splitter's round; the predecessors met in the round
+        let mut into = vec![(u32::MAX, FALSE); n];
+        let mut predecessors: Vec<u32> = Vec::new();
         let mut triples: Vec<(u32, u32, u32)> = Vec::new();
+        // a touched block's groups of equal letters: (first state, range in `triples`)
+        let mut groups: Vec<(u32, usize, usize)> = Vec::new();
+        let mut round = 0u32;
         while let Some(splitter) = work.pop_front() {
             in_work[splitter as usize] = false;
-            // the letters leading from each predecessor into the splitter
-            into.clear();
+            predecessors.clear();
             for &t in &blocks[splitter as usize] {
                 for &(s, l) in incoming_of(t) {
-                    let m = into.entry(s).or_insert(FALSE);
-                    *m = bdd.or(*m, l);
+                    let entry = &mut into[s as usize];
+                    if entry.0 == round {
+                        entry.1 = bdd.or(entry.1, l);
+                    } else {
+                        *entry = (round, l);
+                        predecessors.push(s);
+                    }
                 }
             }
+            round += 1;
             // the predecessors by block, then by their letters, then in order
             triples.clear();
-            triples.extend(into.iter().map(|(&s, &l)| (block_of[s as usize], l, s)));
+            triples.extend(
+                predecessors.iter().map(|&s| (block_of[s as usize], into[s as usize].1, s)),
+            );
             triples.sort_unstable();
-            let mut touched: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
-            for (i, &(b, l, s)) in triples.iter().enumerate() {
-                let same_block = i > 0 && triples[i - 1].0 == b;
-                if !same_block {
-                    touched.push((b, Vec::new()));
-                }
-                let groups = &mut touched.last_mut().expect("pushed").1;
-                if same_block && triples[i - 1].1 == l {
-                    groups.last_mut().expect("a group").push(s);
-                } else {
-                    groups.push(vec![s]);
-                }
-            }
-            for (b, mut groups) in touched {
+            let mut first = 0;
+            while first < triples.len() {
+                let b = triples[first].0;
+                let end = first + triples[first..].partition_point(|&(c, ..)| c == b);
                 let size = blocks[b as usize].len();
-                if groups.len() == 1 && groups[0].len() == size {
+                groups.clear();
+                let mut g = first;
+                while g < end {
+                    let l = triples[g].1;
+                    let g_end = g + triples[g..end].partition_point(|&(_, m, _)| m == l);
+                    groups.push((triples[g].2, g, g_end));
+                    g = g_end;
+                }
+                first = end;
+                if groups.len() == 1 && groups[0].2 - groups[0].1 == size {
                     continue; // every state of the block has the same letters into the splitter
                 }
-                groups.sort_unstable_by_key(|g| g[0]);
+                groups.sort_unstable();
                 // the states that stay in b: the rest, or else the first group
-                let stays_rest = groups.iter().map(Vec::len).sum::<usize>() < size;
+                let stays_rest = groups.iter().map(|&(_, a, e)| e - a).sum::<usize>() < size;
                 let moving = if stays_rest { &groups[..] } else { &groups[1..] };
                 let mut pieces = vec![b];
-                for g in moving {
+                for &(_, from, to) in moving {
                     let nb = blocks.len() as u32;
-                    for &s in g {
+                    let g: Vec<u32> = triples[from..to].iter().map(|&(.., s)| s).collect();
+                    for &s in &g {
                         let members = &mut blocks[b as usize];
                         let k = position[s as usize];
                         members.swap_remove(k);
@@ -625,7 +644,7 @@ impl Symbolic {
                         block_of[s as usize] = nb;
                         position[s as usize] = k;
                     }
-                    blocks.push(g.clone());
+                    blocks.push(g);
                     in_work.push(false);
                     pieces.push(nb);
                 }
