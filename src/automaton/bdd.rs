@@ -459,6 +459,12 @@ impl Manager {
             memo.insert(f, r);
             r
         }
+        // down the path the cube's literals decide, then (at a variable the cube leaves
+        // free) through both children, memoised
+        let mut f = f;
+        while !Self::is_terminal(f) && care >> self.var(f) & 1 == 1 {
+            f = if value >> self.var(f) & 1 == 1 { self.high(f) } else { self.low(f) };
+        }
         walk(self, f, care, value, &mut FxHashMap::default())
     }
 }
