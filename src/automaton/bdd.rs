@@ -39,8 +39,8 @@ pub(crate) struct Manager {
     /// The smallest satisfying valuation of each node, once asked for (see
     /// [`min_letter`](Self::min_letter)): `None` until then.
     min_letters: Vec<Option<Option<u64>>>,
-    /// Scratch space of [`restrict`](Self::restrict) and [`support`](Self::support), empty
-    /// between calls.
+    /// Scratch space of [`restrict`](Self::restrict), [`support`](Self::support) and
+    /// [`contains_cube`](Self::contains_cube), empty between calls.
     scratch: NodeMap,
     /// The stacks of [`apply`](Self::apply) and [`restrict`](Self::restrict), empty between
     /// calls: most calls are on small diagrams, where allocating them would be most of the cost.
@@ -436,36 +436,35 @@ impl Manager {
     }
 
     /// Whether every valuation of the cube (`care`, `value`) satisfies `f`.
-    pub(crate) fn contains_cube(&self, f: u32, care: u64, value: u64) -> bool {
+    pub(crate) fn contains_cube(&mut self, f: u32, care: u64, value: u64) -> bool {
+        /// Each node's answer in `memo`, 1 for yes and 0 for no.
         fn walk(
-            m: &Manager,
+            nodes: &[(u32, u32, u32)],
             f: u32,
             care: u64,
             value: u64,
-            memo: &mut FxHashMap<u32, bool>,
+            memo: &mut NodeMap,
         ) -> bool {
             if Manager::is_terminal(f) {
                 return f == TRUE;
             }
-            if let Some(&r) = memo.get(&f) {
-                return r;
+            if let Some(r) = memo.get(f) {
+                return r == 1;
             }
-            let (v, low, high) = m.nodes[f as usize];
+            let (v, low, high) = nodes[f as usize];
             let r = if care >> v & 1 == 1 {
-                walk(m, if value >> v & 1 == 1 { high } else { low }, care, value, memo)
+                walk(nodes, if value >> v & 1 == 1 { high } else { low }, care, value, memo)
             } else {
-                walk(m, low, care, value, memo) && walk(m, high, care, value, memo)
+                walk(nodes, low, care, value, memo) && walk(nodes, high, care, value, memo)
             };
-            memo.insert(f, r);
+            memo.insert(f, u32::from(r));
             r
         }
-        // down the path the cube's literals decide, then (at a variable the cube leaves
-        // free) through both children, memoised
-        let mut f = f;
-        while !Self::is_terminal(f) && care >> self.var(f) & 1 == 1 {
-            f = if value >> self.var(f) & 1 == 1 { self.high(f) } else { self.low(f) };
-        }
-        walk(self, f, care, value, &mut FxHashMap::default())
+        let mut memo = std::mem::take(&mut self.scratch);
+        let r = walk(&self.nodes, f, care, value, &mut memo);
+        memo.clear();
+        self.scratch = memo;
+        r
     }
 }
 

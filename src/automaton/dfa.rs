@@ -479,7 +479,7 @@ impl Symbolic {
         number[block_of[start as usize] as usize] = 0;
         let mut out = Vec::new();
         let mut labels = Vec::new();
-        // where each block's edge is in `by_block`, valid when `slot_of[b]` is the state at hand
+        // where each block's edge is in `by_block`: (state, index), valid for that state only
         let mut slot = vec![(NONE, 0usize); self.accepting.len()];
         let mut export = Export::default();
         let mut by_block: Vec<(u32, u32)> = Vec::new();
@@ -578,8 +578,8 @@ impl Symbolic {
             in_work[smaller as usize] = true;
             work.push_back(smaller);
         }
-        // the letters from each predecessor into the splitter, valid where `into_of[s]` is the
-        // splitter's round; the predecessors met in the round
+        // the letters from each predecessor into the splitter: (round, letters), valid in that
+        // round only; and the predecessors met in the round
         let mut into = vec![(u32::MAX, FALSE); n];
         let mut predecessors: Vec<u32> = Vec::new();
         let mut triples: Vec<(u32, u32, u32)> = Vec::new();

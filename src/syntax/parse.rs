@@ -63,28 +63,29 @@ fn parse_with_shortcut<'a, T>(
     source: &'a Arc<Source>,
     parse: impl Fn(&Parser<'a>) -> PResult<'a, T>,
 ) -> Result<T> {
-    let fast = Parser::new(source, last_comparison(source.text()));
+    let fast = Parser::new(source, comparisons_end(source.text()));
     match parse(&fast) {
         Ok((_, v)) => Ok(v),
         Err(_) => {
-            let full = Parser::new(source, Some(usize::MAX));
+            let full = Parser::new(source, usize::MAX);
             full.finish(parse(&full))
         }
     }
 }
 
-/// The offset of the last comparison operator of `text`, `None` if it has none, or
-/// `Some(usize::MAX)` when the text does not lex to its end (the parse will fail; no shortcut).
-fn last_comparison(text: &str) -> Option<usize> {
-    let mut last = None;
+/// The offset just past the start of the last comparison operator of `text` (0 if it has
+/// none), or `usize::MAX` when the text does not lex to its end (the parse will fail; no
+/// shortcut).
+fn comparisons_end(text: &str) -> usize {
+    let mut end = 0;
     let mut rest = text;
     loop {
-        let Ok(at) = skip_trivia(rest) else { return Some(usize::MAX) };
+        let Ok(at) = skip_trivia(rest) else { return usize::MAX };
         let (tok, after) = token(at);
         match tok {
-            Tok::Eof => return last,
-            Tok::Unknown(_) => return Some(usize::MAX),
-            _ if cmp_op(tok).is_some() => last = Some(text.len() - at.len()),
+            Tok::Eof => return end,
+            Tok::Unknown(_) => return usize::MAX,
+            _ if cmp_op(tok).is_some() => end = text.len() - at.len() + 1,
             _ => {}
         }
         rest = after;
@@ -108,8 +109,8 @@ struct Parser<'a> {
     /// The last token [`peek`](Self::peek) read, by the address and length of the input it read
     /// it from: each precedence level peeks at the same place for its operator.
     last: Cell<Option<((*const u8, usize), Next<'a>)>>,
-    /// The offset of the last comparison operator of the source (see [`last_comparison`]).
-    last_comparison: Option<usize>,
+    /// Inline comparisons are tried only before this offset (see [`comparisons_end`]).
+    comparisons_end: usize,
 }
 
 fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
@@ -123,15 +124,15 @@ fn cmp_op(tok: Tok<'_>) -> Option<CmpOp> {
 }
 
 impl<'a> Parser<'a> {
-    fn new(source: &'a Arc<Source>, last_comparison: Option<usize>) -> Parser<'a> {
-        Parser { source, depth: Cell::new(0), last: Cell::new(None), last_comparison }
+    fn new(source: &'a Arc<Source>, comparisons_end: usize) -> Parser<'a> {
+        Parser { source, depth: Cell::new(0), last: Cell::new(None), comparisons_end }
     }
 
     /// Whether a comparison operator follows `i`: where none does, an inline comparison cannot
     /// be read and a primary does not try one (a formula such as `((a) | (b))` would otherwise
     /// be read as arithmetic once per enclosing parenthesis).
     fn may_compare(&self, i: In<'a>) -> bool {
-        self.last_comparison.is_some_and(|last| last >= self.off(i))
+        self.off(i) < self.comparisons_end
     }
 
     fn src(&self) -> &'a str {
@@ -742,8 +743,8 @@ mod tests {
         let mut parsed = 0;
         for text in &all {
             let src = Source::new("t", text.as_str());
-            let fast = Parser::new(&src, last_comparison(text));
-            let full = Parser::new(&src, Some(usize::MAX));
+            let fast = Parser::new(&src, comparisons_end(text));
+            let full = Parser::new(&src, usize::MAX);
             let (a, b) = (fast.whole_formula(text), full.whole_formula(text));
             match (&a, &b) {
                 (Ok(a), Ok(b)) => {
@@ -762,8 +763,8 @@ mod tests {
             "var x; pred p = x < 1; task t = ((x + 1) < 3 & (F (p))) | (x > 2);",
         ] {
             let src = Source::new("s.tl", spec);
-            let fast = Parser::new(&src, last_comparison(spec));
-            let full = Parser::new(&src, Some(usize::MAX));
+            let fast = Parser::new(&src, comparisons_end(spec));
+            let full = Parser::new(&src, usize::MAX);
             assert_eq!(fast.spec(spec).unwrap(), full.spec(spec).unwrap());
         }
     }
