@@ -146,27 +146,33 @@ struct Translator {
     keep_alive: Vec<Formula>,
     /// Scratch space of the walks over expansions.
     place: NodeMap,
-    /// Buffers of [`classes`](Self::classes).
-    cuts: Cuts,
+    /// The memo of [`classes`](Self::classes).
+    classes: Classes,
 }
 
-/// The buffers of [`Translator::classes`], kept from one call to the next (each is cleared
-/// before use): an expansion's atom nodes in post-order, each one's index there among the
-/// atom nodes (or its cut's, marked), the atom nodes by index with their children, the cuts,
-/// the parents of each node and cut, the last cut each node was found above, each node's
-/// image, and the work lists of the upward walk.
+/// The letter classes of every atoms' node that [`Translator::classes`] has met, kept for the
+/// whole translation: a node's classes depend on the node alone, and the expansions of
+/// different states share most of their nodes.
+///
+/// A node's list holds each cut below it (by number) with the class of letters that lead from
+/// the node to that cut, in the order a walk from the node (high edge first) meets the cuts.
 #[derive(Default)]
-struct Cuts {
-    order: Vec<u32>,
-    local: Vec<u32>,
-    nodes: Vec<(u32, u32, u32)>,
+struct Classes {
+    /// Each listed node's list, as an index into `spans` (a cut's list is itself, with the
+    /// class `true`).
+    listed: NodeMap,
+    /// The lists' ranges in `entries`.
+    spans: Vec<(u32, u32)>,
+    /// (cut number, class) pairs of all lists.
+    entries: Vec<(u32, u32)>,
+    /// The cuts by number.
     cuts: Vec<u32>,
-    start: Vec<u32>,
-    parents: Vec<u32>,
-    mark: Vec<u32>,
-    image: Vec<u32>,
-    above: Vec<u32>,
-    up: Vec<usize>,
+    /// Per cut number, the merge that last wrote it (see `merge`) and the class it wrote.
+    slot: Vec<(u32, u32)>,
+    /// Counts the merges, two a merge.
+    stamp: u32,
+    /// The nodes of the expansion at hand, children first.
+    order: Vec<u32>,
 }
 
 impl Translator {
@@ -187,7 +193,7 @@ impl Translator {
             by_addr: FxHashMap::default(),
             keep_alive: Vec::new(),
             place: NodeMap::default(),
-            cuts: Cuts::default(),
+            classes: Classes::default(),
         };
         t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
         t
@@ -565,93 +571,36 @@ impl Translator {
     /// The letter classes of an expansion, each with its successor state: the diagram cut
     /// where the atoms end. The cuts are taken in the order a walk from the root (high edge
     /// first) meets them; each cut's class is the atoms' part of the diagram with that cut as
-    /// `true` and every other as `false`, built node by node over the nodes that reach the cut
-    /// (found upwards from it), so the work follows the classes' own diagrams.
+    /// `true` and every other as `false`. Each atoms' node's classes are built once, from its
+    /// children's (see [`Classes`]), so the work follows the classes' diagrams, and the nodes
+    /// that states share are paid for once.
     fn classes(&mut self, expansion: u32) -> Vec<(u32, u32)> {
-        /// Marks a child that is a cut (the rest are indices of the atoms' nodes).
-        const CUT: u32 = 1 << 31;
         let n = self.atoms as u32;
         if self.bdd.var(expansion) >= n {
             return vec![(TRUE, expansion)];
         }
-        let Cuts { order, local, nodes, cuts, start, parents, mark, image, above, up } =
-            &mut self.cuts;
-        // the atoms' nodes in post-order (children first, so the root last), their children
-        // by index, and the cuts in walk order
-        self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut self.place, order);
-        let place = |q: u32| self.place.get(q).expect("placed") as usize;
-        local.clear();
-        nodes.clear();
-        cuts.clear();
-        for &p in order.iter() {
-            let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
-            if var >= n {
-                local.push(CUT | cuts.len() as u32);
-                cuts.push(p);
-            } else {
-                local.push(nodes.len() as u32);
-                nodes.push((var, local[place(low)], local[place(high)]));
-            }
-        }
-        // parents of each node and cut (cut c is key nodes.len() + c), as one flat list: those
-        // of key k at parents[start[k]..start[k + 1]]
-        let key = |child: u32| match child & CUT {
-            0 => child as usize,
-            _ => nodes.len() + (child & !CUT) as usize,
-        };
-        start.clear();
-        start.resize(nodes.len() + cuts.len() + 2, 0);
-        for &(_, lo, hi) in nodes.iter() {
-            start[key(lo) + 2] += 1;
-            start[key(hi) + 2] += 1;
-        }
-        for k in 2..start.len() {
-            start[k] += start[k - 1];
-        }
-        // filled by moving each key's start up one place: start[k + 1] then ends key k
-        parents.clear();
-        parents.resize(2 * nodes.len(), 0);
-        for (i, &(_, lo, hi)) in nodes.iter().enumerate() {
-            for child in [lo, hi] {
-                let k = key(child) + 1;
-                parents[start[k] as usize] = i as u32;
-                start[k] += 1;
-            }
-        }
-        let parents_of = |k: usize| &parents[start[k] as usize..start[k + 1] as usize];
-        mark.clear();
-        mark.resize(nodes.len(), u32::MAX);
-        image.clear();
-        image.resize(nodes.len(), FALSE);
-        let mut out = Vec::with_capacity(cuts.len());
-        for (c, &cut) in cuts.iter().enumerate() {
-            let c = c as u32;
-            above.clear();
-            up.push(nodes.len() + c as usize);
-            while let Some(k) = up.pop() {
-                for &i in parents_of(k) {
-                    if mark[i as usize] != c {
-                        mark[i as usize] = c;
-                        above.push(i);
-                        up.push(i as usize);
-                    }
+        let c = &mut self.classes;
+        if c.listed.get(expansion).is_none() {
+            let is_leaf = |p: u32| self.bdd.var(p) >= n || c.listed.get(p).is_some();
+            let mut order = std::mem::take(&mut c.order);
+            self.bdd.post_order(expansion, is_leaf, &mut self.place, &mut order);
+            for &p in &order {
+                if c.listed.get(p).is_some() {
+                    continue;
+                }
+                if self.bdd.var(p) >= n {
+                    c.number(p);
+                } else {
+                    c.merge(&mut self.bdd, p);
                 }
             }
-            above.sort_unstable();
-            for &i in above.iter() {
-                let (var, lo, hi) = nodes[i as usize];
-                let image_of = |child: u32| match child & CUT {
-                    0 if mark[child as usize] == c => image[child as usize],
-                    0 => FALSE,
-                    _ if child == CUT | c => TRUE,
-                    _ => FALSE,
-                };
-                let (lo, hi) = (image_of(lo), image_of(hi));
-                image[i as usize] = self.bdd.mk(var, lo, hi);
-            }
-            out.push((image[nodes.len() - 1], cut));
+            c.order = order;
         }
-        out
+        let (from, to) = c.spans[c.listed.get(expansion).expect("listed") as usize];
+        c.entries[from as usize..to as usize]
+            .iter()
+            .map(|&(cut, class)| (class, c.cuts[cut as usize]))
+            .collect()
     }
 
     /// `exists` dropped where another obligation stands beside it: writing the state as
@@ -670,5 +619,63 @@ impl Translator {
         } else {
             with
         }
+    }
+}
+
+impl Classes {
+    /// Lists node `p`, whose children are listed or numbered cuts: the cuts of its high child
+    /// in their order, then those of its low child not already met.
+    fn merge(&mut self, bdd: &mut Manager, p: u32) {
+        let (var, low, high) = (bdd.var(p), bdd.low(p), bdd.high(p));
+        self.stamp += 2;
+        let (written, taken) = (self.stamp, self.stamp + 1);
+        let (low, high) = (self.span(low), self.span(high));
+        for k in low.clone() {
+            let (cut, class) = self.entries[k];
+            self.slot[cut as usize] = (written, class);
+        }
+        let start = self.entries.len() as u32;
+        for k in high {
+            let (cut, class) = self.entries[k];
+            let slot = &mut self.slot[cut as usize];
+            let from_low = if slot.0 == written {
+                slot.0 = taken;
+                slot.1
+            } else {
+                FALSE
+            };
+            let class = bdd.mk(var, from_low, class);
+            self.entries.push((cut, class));
+        }
+        for k in low {
+            let (cut, class) = self.entries[k];
+            if self.slot[cut as usize].0 == written {
+                let class = bdd.mk(var, class, FALSE);
+                self.entries.push((cut, class));
+            }
+        }
+        self.listed.insert(p, self.spans.len() as u32);
+        self.spans.push((start, self.entries.len() as u32));
+    }
+
+    /// Lists cut `p`: its one class, of every letter, leads to itself.
+    fn number(&mut self, p: u32) {
+        let number = self.cuts.len() as u32;
+        self.cuts.push(p);
+        self.slot.push((0, FALSE));
+        self.list(p, &[(number, TRUE)]);
+    }
+
+    fn list(&mut self, p: u32, entries: &[(u32, u32)]) {
+        let start = self.entries.len() as u32;
+        self.entries.extend_from_slice(entries);
+        self.listed.insert(p, self.spans.len() as u32);
+        self.spans.push((start, self.entries.len() as u32));
+    }
+
+    /// The range of `entries` that holds the list of `q`.
+    fn span(&self, q: u32) -> std::ops::Range<usize> {
+        let (from, to) = self.spans[self.listed.get(q).expect("listed") as usize];
+        from as usize..to as usize
     }
 }
