@@ -335,42 +335,61 @@ impl Translator {
         if let Some(&s) = self.simplified.get(&state) {
             return s;
         }
-        let mut s = state;
-        'again: loop {
-            let mut support = self.bdd.support(s);
-            support.iter_mut().for_each(|v| *v -= self.atoms as u32);
-            if support.len() < 2 {
-                break;
-            }
+        let mut support = self.obligations_of(state);
+        // the implied pairs, in the order the rules are tried; the support only shrinks
+        let mut implied = Vec::new();
+        if support.len() >= 2 {
             for &a in &support {
                 for &b in &support {
-                    if !self.obligation_implies(a, b) {
-                        continue;
-                    }
-                    let (va, vb) = (self.var(a), self.var(b));
-                    // the pairs sorted by variable, as `restrict` wants them
-                    let pair = |x: bool, y: bool| {
-                        if va < vb {
-                            [(va, x), (vb, y)]
-                        } else {
-                            [(vb, y), (va, x)]
-                        }
-                    };
-                    let s01 = self.bdd.restrict(s, &pair(false, true));
-                    if self.bdd.restrict(s, &pair(true, true)) == s01 {
-                        s = self.bdd.restrict(s, &[(va, false)]);
-                        continue 'again;
-                    }
-                    if self.bdd.restrict(s, &pair(false, false)) == s01 {
-                        s = self.bdd.restrict(s, &[(vb, true)]);
-                        continue 'again;
+                    if self.obligation_implies(a, b) {
+                        implied.push((a, b));
                     }
                 }
+            }
+        }
+        let mut s = state;
+        'again: loop {
+            for &(a, b) in &implied {
+                if support.binary_search(&a).is_err() || support.binary_search(&b).is_err() {
+                    continue;
+                }
+                let (va, vb) = (self.var(a), self.var(b));
+                // the pairs sorted by variable, as `restrict` wants them
+                let pair = |x: bool, y: bool| {
+                    if va < vb {
+                        [(va, x), (vb, y)]
+                    } else {
+                        [(vb, y), (va, x)]
+                    }
+                };
+                let s01 = self.bdd.restrict(s, &pair(false, true));
+                let next = if self.bdd.restrict(s, &pair(true, true)) == s01 {
+                    self.bdd.restrict(s, &[(va, false)])
+                } else if self.bdd.restrict(s, &pair(false, false)) == s01 {
+                    self.bdd.restrict(s, &[(vb, true)])
+                } else {
+                    continue;
+                };
+                // from here on the walk is the one `next` itself is simplified by
+                if let Some(&done) = self.simplified.get(&next) {
+                    s = done;
+                    break 'again;
+                }
+                s = next;
+                support = self.obligations_of(s);
+                continue 'again;
             }
             break;
         }
         self.simplified.insert(state, s);
         s
+    }
+
+    /// The obligations a state depends on, in increasing order.
+    fn obligations_of(&mut self, state: u32) -> Vec<u32> {
+        let mut support = self.bdd.support(state);
+        support.iter_mut().for_each(|v| *v -= self.atoms as u32);
+        support
     }
 
     /// The BDD variable of obligation k.
