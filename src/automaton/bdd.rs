@@ -42,8 +42,8 @@ pub(crate) struct Manager {
     /// Scratch space of [`restrict`](Self::restrict), [`support`](Self::support) and
     /// [`contains_cube`](Self::contains_cube), empty between calls.
     scratch: NodeMap,
-    /// The stacks of [`apply`](Self::apply) and [`restrict`](Self::restrict), empty between
-    /// calls: most calls are on small diagrams, where allocating them would be most of the cost.
+    /// The stacks of [`apply`](Self::apply), [`restrict`](Self::restrict),
+    /// [`support`](Self::support) and [`post_order`](Self::post_order), empty between calls: most calls are on small diagrams, where allocating them would be most of the cost.
     frames: Vec<Frame>,
     results: Vec<u32>,
     walk: Vec<(u32, bool)>,
@@ -326,20 +326,21 @@ impl Manager {
     /// cleared and given each node's place in that order. Among siblings the high child's part
     /// comes first.
     pub(crate) fn post_order(
-        &self,
+        &mut self,
         f: u32,
-        is_leaf: impl Fn(u32) -> bool,
+        is_leaf: impl Fn(&Manager, u32) -> bool,
         place: &mut NodeMap,
         order: &mut Vec<u32>,
     ) {
         order.clear();
         place.clear();
-        let mut stack = vec![(f, false)];
+        let mut stack = std::mem::take(&mut self.walk);
+        stack.push((f, false));
         while let Some((p, expanded)) = stack.pop() {
             if place.get(p).is_some() {
                 continue;
             }
-            if expanded || is_leaf(p) {
+            if expanded || is_leaf(self, p) {
                 place.insert(p, order.len() as u32);
                 order.push(p);
             } else {
@@ -348,25 +349,28 @@ impl Manager {
                 stack.push((self.high(p), false));
             }
         }
+        self.walk = stack;
     }
 
     /// The variables `f` depends on, in increasing order.
     pub(crate) fn support(&mut self, f: u32) -> Vec<u32> {
         let mut seen = std::mem::take(&mut self.scratch);
-        let mut vars = Vec::new();
-        let mut stack = vec![f];
-        while let Some(g) = stack.pop() {
+        let mut stack = std::mem::take(&mut self.walk);
+        let mut vars = Vec::with_capacity(8);
+        stack.push((f, false));
+        while let Some((g, _)) = stack.pop() {
             if Self::is_terminal(g) || seen.get(g).is_some() {
                 continue;
             }
             seen.insert(g, 0);
             let (v, low, high) = self.nodes[g as usize];
             vars.push(v);
-            stack.push(low);
-            stack.push(high);
+            stack.push((low, false));
+            stack.push((high, false));
         }
         seen.clear();
         self.scratch = seen;
+        self.walk = stack;
         vars.sort_unstable();
         vars.dedup();
         vars

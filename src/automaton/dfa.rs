@@ -484,6 +484,7 @@ impl Symbolic {
         let mut export = Export::default();
         let mut by_block: Vec<(u32, u32)> = Vec::new();
         let mut keyed: Vec<(u64, u32, u32)> = Vec::new();
+        let mut edges: Vec<(u32, u32)> = Vec::new();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
@@ -506,7 +507,7 @@ impl Symbolic {
                     .map(|&(b, l)| (bdd.min_letter(l).expect("edges are not empty"), b, l)),
             );
             keyed.sort_unstable_by_key(|&(m, ..)| m);
-            let mut edges: Vec<(u32, u32)> = Vec::with_capacity(keyed.len());
+            edges.clear();
             for &(_, b, l) in &keyed {
                 if number[b as usize] == NONE {
                     number[b as usize] = representative.len() as u32;
@@ -516,7 +517,7 @@ impl Symbolic {
             }
             edges.sort_unstable_by_key(|&(t, _)| t);
             out.push(edges.iter().map(|&(t, l)| (t, export.letters(self.atoms, bdd, l))).collect());
-            labels.push(edges.into_iter().map(|(_, l)| l).collect());
+            labels.push(edges.iter().map(|&(_, l)| l).collect());
             i += 1;
         }
         let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();

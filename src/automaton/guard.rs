@@ -106,8 +106,9 @@ impl Cube {
     }
 
     /// The order cubes print in: by their literals, atom by atom, positive before negative.
-    fn sort_key(self) -> Vec<(usize, bool)> {
-        self.literals().map(|(i, pos)| (i, !pos)).collect()
+    fn print_order(&self, other: &Cube) -> std::cmp::Ordering {
+        let key = |(i, positive): (usize, bool)| (i, !positive);
+        self.literals().map(key).cmp(other.literals().map(key))
     }
 }
 
@@ -287,12 +288,12 @@ impl Guards {
         let mut cubes = match self.primes(f) {
             Some(primes) => {
                 let mut primes = primes.to_vec();
-                primes.sort_by_cached_key(|c| c.sort_key());
+                primes.sort_by(Cube::print_order);
                 self.cover(f, &primes)
             }
             None => self.irredundant_primes(f),
         };
-        cubes.sort_by_cached_key(|c| c.sort_key());
+        cubes.sort_by(Cube::print_order);
         Guard { cubes }
     }
 

@@ -90,7 +90,6 @@ impl Automaton {
 
     fn assemble(dfa: Dfa, edges: Vec<Edge>) -> Automaton {
         let trap = find_trap(&dfa);
-        let mut cubes = Vec::new();
         let mut first_cube = vec![0u32; dfa.len() + 1];
         for e in &edges {
             first_cube[e.from as usize + 1] += e.guard.cubes().len() as u32;
@@ -98,13 +97,13 @@ impl Automaton {
         for s in 0..dfa.len() {
             first_cube[s + 1] += first_cube[s];
         }
-        let mut by_state: Vec<Vec<(u64, u64, u32)>> = vec![Vec::new(); dfa.len()];
-        for e in &edges {
-            by_state[e.from as usize]
-                .extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
-        }
-        for row in by_state {
-            cubes.extend(row);
+        let mut cubes = Vec::with_capacity(first_cube[dfa.len()] as usize);
+        // the edges by source state, each state's in their order
+        let mut by_state: Vec<usize> = (0..edges.len()).collect();
+        by_state.sort_by_key(|&i| edges[i].from);
+        for i in by_state {
+            let e = &edges[i];
+            cubes.extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
         }
         Automaton { dfa, edges, trap, cubes, first_cube }
     }

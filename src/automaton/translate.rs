@@ -403,7 +403,7 @@ impl Translator {
         let n = self.atoms as u32;
         let mut place = std::mem::take(&mut self.place);
         let mut order = Vec::new();
-        self.bdd.post_order(expansion, |p| self.bdd.var(p) >= n, &mut place, &mut order);
+        self.bdd.post_order(expansion, |m, p| m.var(p) >= n, &mut place, &mut order);
         let mut image: Vec<u32> = Vec::with_capacity(order.len());
         for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
@@ -600,7 +600,7 @@ impl Translator {
         }
         let c = &mut self.classes;
         if c.listed.get(expansion).is_none() {
-            let is_leaf = |p: u32| self.bdd.var(p) >= n || c.listed.get(p).is_some();
+            let is_leaf = |m: &Manager, p: u32| m.var(p) >= n || c.listed.get(p).is_some();
             let mut order = std::mem::take(&mut c.order);
             self.bdd.post_order(expansion, is_leaf, &mut self.place, &mut order);
             for &p in &order {
