@@ -335,49 +335,48 @@ impl Translator {
         if let Some(&s) = self.simplified.get(&state) {
             return s;
         }
-        let mut support = self.obligations_of(state);
-        // the implied pairs, in the order the rules are tried; the support only shrinks
-        let mut implied = Vec::new();
-        if support.len() >= 2 {
-            for &a in &support {
-                for &b in &support {
-                    if self.obligation_implies(a, b) {
-                        implied.push((a, b));
-                    }
-                }
-            }
-        }
+        let initial = self.obligations_of(state);
+        let k = initial.len();
+        // whether each pair of the state's obligations is implied, found when a rule first
+        // needs it (the support only shrinks)
+        let mut implied: Vec<Option<bool>> = vec![None; k * k];
+        let mut support = initial.clone();
         let mut s = state;
         'again: loop {
-            for &(a, b) in &implied {
-                if support.binary_search(&a).is_err() || support.binary_search(&b).is_err() {
-                    continue;
-                }
-                let (va, vb) = (self.var(a), self.var(b));
-                // the pairs sorted by variable, as `restrict` wants them
-                let pair = |x: bool, y: bool| {
-                    if va < vb {
-                        [(va, x), (vb, y)]
-                    } else {
-                        [(vb, y), (va, x)]
+            for x in 0..support.len() {
+                for y in 0..support.len() {
+                    let (a, b) = (support[x], support[y]);
+                    let at = |o: u32| initial.binary_search(&o).expect("in the support");
+                    let known = &mut implied[at(a) * k + at(b)];
+                    if !*known.get_or_insert_with(|| self.obligation_implies(a, b)) {
+                        continue;
                     }
-                };
-                let s01 = self.bdd.restrict(s, &pair(false, true));
-                let next = if self.bdd.restrict(s, &pair(true, true)) == s01 {
-                    self.bdd.restrict(s, &[(va, false)])
-                } else if self.bdd.restrict(s, &pair(false, false)) == s01 {
-                    self.bdd.restrict(s, &[(vb, true)])
-                } else {
-                    continue;
-                };
-                // from here on the walk is the one `next` itself is simplified by
-                if let Some(&done) = self.simplified.get(&next) {
-                    s = done;
-                    break 'again;
+                    let (va, vb) = (self.var(a), self.var(b));
+                    // the pairs sorted by variable, as `restrict` wants them
+                    let pair = |x: bool, y: bool| {
+                        if va < vb {
+                            [(va, x), (vb, y)]
+                        } else {
+                            [(vb, y), (va, x)]
+                        }
+                    };
+                    let s01 = self.bdd.restrict(s, &pair(false, true));
+                    let next = if self.bdd.restrict(s, &pair(true, true)) == s01 {
+                        self.bdd.restrict(s, &[(va, false)])
+                    } else if self.bdd.restrict(s, &pair(false, false)) == s01 {
+                        self.bdd.restrict(s, &[(vb, true)])
+                    } else {
+                        continue;
+                    };
+                    // from here on the walk is the one `next` itself is simplified by
+                    if let Some(&done) = self.simplified.get(&next) {
+                        s = done;
+                        break 'again;
+                    }
+                    s = next;
+                    support = self.obligations_of(s);
+                    continue 'again;
                 }
-                s = next;
-                support = self.obligations_of(s);
-                continue 'again;
             }
             break;
         }
