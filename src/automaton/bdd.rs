@@ -43,7 +43,8 @@ pub(crate) struct Manager {
     /// [`contains_cube`](Self::contains_cube), empty between calls.
     scratch: NodeMap,
     /// The stacks of [`apply`](Self::apply), [`restrict`](Self::restrict),
-    /// [`support`](Self::support) and [`post_order`](Self::post_order), empty between calls: most calls are on small diagrams, where allocating them would be most of the cost.
+    /// [`support`](Self::support) and [`post_order`](Self::post_order), empty between calls:
+    /// most calls are on small diagrams, where allocating them would be most of the cost.
     frames: Vec<Frame>,
     results: Vec<u32>,
     walk: Vec<(u32, bool)>,

@@ -340,13 +340,13 @@ impl Translator {
         // whether each pair of the state's obligations is implied, found when a rule first
         // needs it (the support only shrinks)
         let mut implied: Vec<Option<bool>> = vec![None; k * k];
+        let at = |o: u32| initial.binary_search(&o).expect("in the support");
         let mut support = initial.clone();
         let mut s = state;
         'again: loop {
             for x in 0..support.len() {
                 for y in 0..support.len() {
                     let (a, b) = (support[x], support[y]);
-                    let at = |o: u32| initial.binary_search(&o).expect("in the support");
                     let known = &mut implied[at(a) * k + at(b)];
                     if !*known.get_or_insert_with(|| self.obligation_implies(a, b)) {
                         continue;
@@ -672,8 +672,7 @@ impl Classes {
                 self.entries.push((cut, class));
             }
         }
-        self.listed.insert(p, self.spans.len() as u32);
-        self.spans.push((start, self.entries.len() as u32));
+        self.close(p, start);
     }
 
     /// Lists cut `p`: its one class, of every letter, leads to itself.
@@ -681,12 +680,13 @@ impl Classes {
         let number = self.cuts.len() as u32;
         self.cuts.push(p);
         self.slot.push((0, FALSE));
-        self.list(p, &[(number, TRUE)]);
+        let start = self.entries.len() as u32;
+        self.entries.push((number, TRUE));
+        self.close(p, start);
     }
 
-    fn list(&mut self, p: u32, entries: &[(u32, u32)]) {
-        let start = self.entries.len() as u32;
-        self.entries.extend_from_slice(entries);
+    /// Makes the entries from `start` on the list of `p`.
+    fn close(&mut self, p: u32, start: u32) {
         self.listed.insert(p, self.spans.len() as u32);
         self.spans.push((start, self.entries.len() as u32));
     }
