@@ -389,6 +389,26 @@ impl Manager {
         f
     }
 
+    /// `f` as a cube `(care, value)` if it is one (`TRUE` is the cube with no literal), else
+    /// `None`.
+    pub(crate) fn as_cube(&self, f: u32) -> Option<(u64, u64)> {
+        let (mut care, mut value) = (0u64, 0u64);
+        let mut p = f;
+        while !Manager::is_terminal(p) {
+            let bit = 1u64 << self.var(p);
+            care |= bit;
+            p = match (self.low(p), self.high(p)) {
+                (FALSE, high) => {
+                    value |= bit;
+                    high
+                }
+                (low, FALSE) => low,
+                _ => return None,
+            };
+        }
+        (p == TRUE).then_some((care, value))
+    }
+
     /// The number of satisfying valuations of `f` over variables 0..`vars` (all of `f`'s among
     /// them).
     pub(crate) fn count(&self, f: u32, vars: u32) -> u128 {

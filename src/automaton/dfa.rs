@@ -4,7 +4,8 @@
 //! Every edge carries a [`Letters`] diagram, so no operation here enumerates the 2^atoms
 //! letters: the cost follows the states and edges. The translation's DFA comes as a
 //! [`Symbolic`] one instead, its edges diagrams of the translator's own manager, and is
-//! minimised on those, so its letter sets are copied out once, for the minimal DFA's edges.
+//! minimised on those; the minimal DFA's guards are computed on them too, so a compiled
+//! automaton's letter sets are never copied out edge by edge.
 
 use std::collections::VecDeque;
 
@@ -162,12 +163,11 @@ impl Dfa {
     /// splitters (the last one's sets follow from the others'), so each state is in a splitter
     /// O(log n) times: O(m log n) operations on letter sets for m edges.
     pub fn minimize(&self) -> Dfa {
-        self.minimize_labelled().dfa
+        self.minimize_symbolic().to_dfa()
     }
 
-    /// [`minimize`](Self::minimize), with the result's edge letters also as diagrams of one
-    /// manager.
-    pub(crate) fn minimize_labelled(&self) -> Minimal {
+    /// [`minimize`](Self::minimize), with the result's edge letters as diagrams of one manager.
+    pub(crate) fn minimize_symbolic(&self) -> Symbolic {
         let mut bdd = Manager::new();
         let out = self
             .out
@@ -410,15 +410,6 @@ impl Nfa {
     }
 }
 
-/// A minimal DFA with its edges' letters also as diagrams of one manager, for work that goes
-/// on with the diagrams (guards).
-pub(crate) struct Minimal {
-    pub(crate) dfa: Dfa,
-    pub(crate) bdd: Manager,
-    /// The letters of edge k of state s, as `labels[s][k]`.
-    pub(crate) labels: Vec<Vec<u32>>,
-}
-
 /// A complete DFA whose edges' letters are diagrams of one manager (the translator's, or one
 /// made for minimisation): each state's edges (target, letters) are ordered by target, with
 /// non-empty, pairwise disjoint letters that cover every letter.
@@ -443,9 +434,9 @@ impl Symbolic {
         Dfa { atoms: self.atoms, out, accepting: self.accepting.clone() }
     }
 
-    /// The minimal DFA, as [`Dfa::minimize`] describes it, with its edges' letters also as
-    /// diagrams of this manager.
-    pub(crate) fn minimize(mut self) -> Minimal {
+    /// The minimal DFA, as [`Dfa::minimize`] describes it, its edges' letters diagrams of this
+    /// manager.
+    pub(crate) fn minimize(mut self) -> Symbolic {
         if self.accepting[0] {
             // a non-accepting copy of the initial state becomes the initial state
             self.out.push(self.out[0].clone());
@@ -460,7 +451,7 @@ impl Symbolic {
         self.accepting.len()
     }
 
-    fn minimize_from(mut self, start: u32) -> Minimal {
+    fn minimize_from(mut self, start: u32) -> Symbolic {
         const NONE: u32 = u32::MAX;
         let reachable = reachable_from(&self.out, start);
         let block_of = self.equivalence(&reachable);
@@ -478,10 +469,8 @@ impl Symbolic {
         let mut representative = vec![start];
         number[block_of[start as usize] as usize] = 0;
         let mut out = Vec::new();
-        let mut labels = Vec::new();
         // where each block's edge is in `by_block`: (state, index), valid for that state only
         let mut slot = vec![(NONE, 0usize); self.accepting.len()];
-        let mut export = Export::default();
         let mut by_block: Vec<(u32, u32)> = Vec::new();
         let mut keyed: Vec<(u64, u32, u32)> = Vec::new();
         let mut edges: Vec<(u32, u32)> = Vec::new();
@@ -516,12 +505,11 @@ impl Symbolic {
                 edges.push((number[b as usize], l));
             }
             edges.sort_unstable_by_key(|&(t, _)| t);
-            out.push(edges.iter().map(|&(t, l)| (t, export.letters(self.atoms, bdd, l))).collect());
-            labels.push(edges.iter().map(|&(_, l)| l).collect());
+            out.push(edges.clone());
             i += 1;
         }
         let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
-        Minimal { dfa: Dfa { atoms: self.atoms, out, accepting }, bdd: self.bdd, labels }
+        Symbolic { atoms: self.atoms, bdd: self.bdd, out, accepting }
     }
 
     /// The block of each state (`u32::MAX` for the unreachable) under language equivalence,

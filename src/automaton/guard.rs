@@ -270,10 +270,15 @@ impl Guards {
         })
     }
 
-    /// The guard of `letters`, which is diagram `f` of the manager given to
-    /// [`with_manager`](Self::with_manager).
-    pub(crate) fn guard_of(&mut self, letters: &Letters, f: u32) -> Guard {
-        Self::trivial(letters).unwrap_or_else(|| self.general(f))
+    /// The guard of diagram `f` of the manager given to [`with_manager`](Self::with_manager).
+    pub(crate) fn guard_of(&mut self, f: u32) -> Guard {
+        if f == FALSE {
+            return Guard { cubes: Vec::new() };
+        }
+        match self.bdd.as_cube(f) {
+            Some((care, value)) => Guard { cubes: vec![Cube::new(care, value)] },
+            None => self.general(f),
+        }
     }
 
     /// The guard of no letter or of one cube.

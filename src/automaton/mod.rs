@@ -21,6 +21,11 @@ pub use limits::{set_deadline, Limits};
 pub use run::{omega_difference, shortest_difference, task_order, Alphabet, Lasso, Monitor};
 pub use translate::translate;
 
+use std::sync::OnceLock;
+
+use bdd::Manager;
+use letters::Export;
+
 use crate::error::{Error, ErrorKind, Result};
 use crate::logic::{Atom, PredId, Spec, TaskId};
 
@@ -57,55 +62,83 @@ pub struct Stats {
 }
 
 /// A minimal DFA with its edges, guards, accepting state and trap.
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// The guards are what it keeps of each edge's letters; the transition table with letter sets
+/// ([`dfa`](Self::dfa)), which products and comparisons work on, is built from them when first
+/// asked for, so compiling and writing an automaton never holds its edges' sets twice.
+#[derive(Clone, Debug)]
 pub struct Automaton {
-    dfa: Dfa,
+    atoms: usize,
+    accepting: Vec<bool>,
+    /// By source, each source's by target.
     edges: Vec<Edge>,
+    /// Where each state's edges start in `edges` (one more entry than states).
+    first_edge: Vec<u32>,
     trap: Option<u32>,
     /// Each state's cubes as (care, value, target), the guards' cubes in edge order: the
     /// first that a letter satisfies gives its successor (the guards are disjoint).
     cubes: Vec<(u64, u64, u32)>,
     /// Where each state's cubes start in `cubes` (one more entry than states).
     first_cube: Vec<u32>,
+    dfa: OnceLock<Dfa>,
 }
+
+/// Automata are equal when their states, accepting flags, edges and guards are.
+impl PartialEq for Automaton {
+    fn eq(&self, other: &Automaton) -> bool {
+        self.atoms == other.atoms && self.accepting == other.accepting && self.edges == other.edges
+    }
+}
+
+impl Eq for Automaton {}
 
 impl Automaton {
     /// The automaton of a DFA, minimised and canonically numbered first.
     pub fn new(dfa: &Dfa) -> Automaton {
-        Automaton::of_minimal(dfa.minimize_labelled())
+        Automaton::of_minimal(dfa.minimize_symbolic())
     }
 
-    fn of_minimal(minimal: dfa::Minimal) -> Automaton {
-        let dfa::Minimal { dfa, bdd, labels } = minimal;
-        let mut edges = Vec::with_capacity(dfa.edge_count());
-        let mut guards = Guards::with_manager(dfa.atoms(), bdd);
-        for s in 0..dfa.len() as u32 {
-            for (k, (to, letters)) in dfa.edges(s).iter().enumerate() {
-                let guard = guards.guard_of(letters, labels[s as usize][k]);
-                edges.push(Edge { from: s, to: *to, guard });
+    fn of_minimal(minimal: dfa::Symbolic) -> Automaton {
+        let dfa::Symbolic { atoms, bdd, out, accepting } = minimal;
+        let mut edges = Vec::with_capacity(out.iter().map(Vec::len).sum());
+        let mut guards = Guards::with_manager(atoms, bdd);
+        for (s, state_edges) in out.iter().enumerate() {
+            for &(to, label) in state_edges {
+                edges.push(Edge { from: s as u32, to, guard: guards.guard_of(label) });
             }
         }
-        Automaton::assemble(dfa, edges)
+        Automaton::assemble(atoms, accepting, edges, OnceLock::new())
     }
 
-    fn assemble(dfa: Dfa, edges: Vec<Edge>) -> Automaton {
-        let trap = find_trap(&dfa);
-        let mut first_cube = vec![0u32; dfa.len() + 1];
+    /// The automaton of `edges`, grouped by source, each source's in the order their guards
+    /// are tried.
+    fn assemble(
+        atoms: usize,
+        accepting: Vec<bool>,
+        edges: Vec<Edge>,
+        dfa: OnceLock<Dfa>,
+    ) -> Automaton {
+        let n = accepting.len();
+        let mut first_edge = vec![0u32; n + 1];
+        let mut first_cube = vec![0u32; n + 1];
         for e in &edges {
+            first_edge[e.from as usize + 1] += 1;
             first_cube[e.from as usize + 1] += e.guard.cubes().len() as u32;
         }
-        for s in 0..dfa.len() {
+        for s in 0..n {
+            first_edge[s + 1] += first_edge[s];
             first_cube[s + 1] += first_cube[s];
         }
-        let mut cubes = Vec::with_capacity(first_cube[dfa.len()] as usize);
-        // the edges by source state, each state's in their order
-        let mut by_state: Vec<usize> = (0..edges.len()).collect();
-        by_state.sort_by_key(|&i| edges[i].from);
-        for i in by_state {
-            let e = &edges[i];
+        let mut cubes = Vec::with_capacity(first_cube[n] as usize);
+        for e in &edges {
             cubes.extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
         }
-        Automaton { dfa, edges, trap, cubes, first_cube }
+        let mut a =
+            Automaton { atoms, accepting, edges, first_edge, trap: None, cubes, first_cube, dfa };
+        // the first rejecting state whose only edge leads back to itself
+        a.trap = (0..n as u32)
+            .find(|&s| !a.is_accepting(s) && matches!(a.edges_of(s), [e] if e.to == s));
+        a
     }
 
     /// An automaton from stored parts: `accepting.len()` states, state 0 initial, and edges whose
@@ -150,6 +183,8 @@ impl Automaton {
             seen[from] = seen[from].or(&letters);
             out[from].push((e.to, letters));
         }
+        let mut edges = edges;
+        edges.sort_by_key(|e| e.from);
         if let Some((s, l)) =
             seen.iter().enumerate().find_map(|(s, l)| l.not().min_letter().map(|l| (s, l)))
         {
@@ -158,17 +193,43 @@ impl Automaton {
                 format!("not complete: state {s} has no edge for {}", letter_text(l)),
             ));
         }
-        Ok(Automaton::assemble(Dfa::new(atoms, out, accepting), edges))
+        let dfa = Dfa::new(atoms, out, accepting.clone());
+        Ok(Automaton::assemble(atoms, accepting, edges, OnceLock::from(dfa)))
     }
 
-    /// The transition table.
+    /// The transition table, each edge's letters the set of its guard.
     pub fn dfa(&self) -> &Dfa {
-        &self.dfa
+        self.dfa.get_or_init(|| {
+            let mut bdd = Manager::new();
+            let mut export = Export::default();
+            let out = (0..self.len() as u32)
+                .map(|s| {
+                    self.edges_of(s)
+                        .iter()
+                        .map(|e| {
+                            let f = e.guard.cubes().iter().fold(bdd::FALSE, |f, c| {
+                                let c = bdd.cube(c.care(), c.value());
+                                bdd.or(f, c)
+                            });
+                            (e.to, export.letters(self.atoms, &bdd, f))
+                        })
+                        .collect()
+                })
+                .collect();
+            Dfa::new(self.atoms, out, self.accepting.clone())
+        })
     }
 
-    /// The edges, by source then target.
+    /// The edges, by source (then by target, but for an automaton stored with its edges in
+    /// another order).
     pub fn edges(&self) -> &[Edge] {
         &self.edges
+    }
+
+    /// The edges that leave `state`.
+    pub fn edges_of(&self, state: u32) -> &[Edge] {
+        let s = state as usize;
+        &self.edges[self.first_edge[s] as usize..self.first_edge[s + 1] as usize]
     }
 
     /// The successor of `state` on `letter` (bit i is atom i), from the guards' cubes.
@@ -185,7 +246,12 @@ impl Automaton {
 
     /// The number of states.
     pub fn len(&self) -> usize {
-        self.dfa.len()
+        self.accepting.len()
+    }
+
+    /// The number of atoms its letters read.
+    pub fn atoms(&self) -> usize {
+        self.atoms
     }
 
     /// Always false: an automaton has its initial state.
@@ -195,7 +261,7 @@ impl Automaton {
 
     /// Whether `state` is accepting.
     pub fn is_accepting(&self, state: u32) -> bool {
-        self.dfa.is_accepting(state)
+        self.accepting[state as usize]
     }
 
     /// The rejecting sink, if there is one.
@@ -220,19 +286,30 @@ impl Automaton {
 
     /// The letters that leave `state` for another state that is not the trap.
     pub fn progress_letters(&self, state: u32) -> Letters {
-        // the edges partition the alphabet: what does not stay or fall into the trap
-        self.dfa
-            .edges(state)
-            .iter()
-            .filter(|(t, _)| *t == state || Some(*t) == self.trap)
-            .fold(Letters::none(self.dfa.atoms()), |acc, (_, l)| acc.or(l))
-            .not()
+        let (bdd, f) = self.progress_diagram(state);
+        Export::default().letters(self.atoms, &bdd, f)
     }
 
     /// D^q: the disjunction of the guards of the edges that leave `state` for another state
     /// that is not the trap, simplified like a guard.
     pub fn progress_guard(&self, state: u32) -> Guard {
-        Guard::from_letters(&self.progress_letters(state))
+        let (bdd, f) = self.progress_diagram(state);
+        Guards::with_manager(self.atoms, bdd).guard_of(f)
+    }
+
+    /// [`progress_letters`](Self::progress_letters) as a diagram of a manager of its own.
+    fn progress_diagram(&self, state: u32) -> (Manager, u32) {
+        // the edges partition the alphabet: what does not stay or fall into the trap
+        let mut bdd = Manager::new();
+        let mut stays = bdd::FALSE;
+        for e in self.edges_of(state).iter().filter(|e| e.to == state || Some(e.to) == self.trap) {
+            for c in e.guard.cubes() {
+                let c = bdd.cube(c.care(), c.value());
+                stays = bdd.or(stays, c);
+            }
+        }
+        let f = bdd.and_not(bdd::TRUE, stays);
+        (bdd, f)
     }
 }
 
@@ -243,12 +320,6 @@ pub fn full_mask(atoms: usize) -> u64 {
     } else {
         (1u64 << atoms) - 1
     }
-}
-
-/// The first rejecting state whose only edge leads back to itself.
-fn find_trap(dfa: &Dfa) -> Option<u32> {
-    (0..dfa.len() as u32)
-        .find(|&s| !dfa.is_accepting(s) && matches!(dfa.edges(s), [(t, _)] if *t == s))
 }
 
 /// A task's automaton with the atoms its letters read (bit i is `atoms[i]`).
