@@ -13,6 +13,7 @@
 //! primes gets Minato and Morreale's irredundant cover instead, each cube widened to a prime.
 
 use rustc_hash::FxHashMap;
+use smallvec::{smallvec, SmallVec};
 
 use super::bdd::{Manager, FALSE, TRUE};
 use super::letters::Letters;
@@ -115,13 +116,14 @@ impl Cube {
 /// A disjunction of cubes; no cubes is `false`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Guard {
-    cubes: Vec<Cube>,
+    /// Most guards of most automata are one cube: it is kept in place.
+    cubes: SmallVec<[Cube; 1]>,
 }
 
 impl Guard {
     /// The guard from its cubes, as given.
     pub fn from_cubes(cubes: Vec<Cube>) -> Guard {
-        Guard { cubes }
+        Guard { cubes: SmallVec::from_vec(cubes) }
     }
 
     /// The irredundant sum of prime implicants of `letters` (see the module documentation).
@@ -273,10 +275,10 @@ impl Guards {
     /// The guard of diagram `f` of the manager given to [`with_manager`](Self::with_manager).
     pub(crate) fn guard_of(&mut self, f: u32) -> Guard {
         if f == FALSE {
-            return Guard { cubes: Vec::new() };
+            return Guard { cubes: SmallVec::new() };
         }
         match self.bdd.as_cube(f) {
-            Some((care, value)) => Guard { cubes: vec![Cube::new(care, value)] },
+            Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
             None => self.general(f),
         }
     }
@@ -284,9 +286,9 @@ impl Guards {
     /// The guard of no letter or of one cube.
     fn trivial(letters: &Letters) -> Option<Guard> {
         if letters.is_empty() {
-            return Some(Guard { cubes: Vec::new() });
+            return Some(Guard { cubes: SmallVec::new() });
         }
-        letters.as_cube().map(|(care, value)| Guard { cubes: vec![Cube::new(care, value)] })
+        letters.as_cube().map(|(care, value)| Guard { cubes: smallvec![Cube::new(care, value)] })
     }
 
     fn general(&mut self, f: u32) -> Guard {
@@ -299,7 +301,7 @@ impl Guards {
             None => self.irredundant_primes(f),
         };
         cubes.sort_by(Cube::print_order);
-        Guard { cubes }
+        Guard { cubes: SmallVec::from_vec(cubes) }
     }
 
     /// All prime implicants of `f`, or `None` past [`MAX_PRIMES`].
