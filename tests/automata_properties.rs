@@ -4,7 +4,9 @@
 
 use proptest::prelude::*;
 use tlc::artifact::Artifact;
-use tlc::automaton::{compile_flat, compile_task, Monitor, DEFAULT_MAX_STATES};
+use tlc::automaton::{
+    compile_flat, compile_task, translate, Letters, Limits, Monitor, DEFAULT_MAX_STATES,
+};
 use tlc::eval::{prefix_verdicts, Settings};
 use tlc::logic::Spec;
 use tlc::span::Source;
@@ -33,6 +35,28 @@ proptest! {
         prop_assert_eq!(monitored(&spec, &tr), expected, "{}", text);
         let a = compile_task(&spec, root, DEFAULT_MAX_STATES).unwrap();
         prop_assert!(!a.automaton.dfa().has_equivalent_states(), "not minimal: {}", text);
+    }
+
+    /// A compiled automaton builds its letter-set table from its guards; the translation's
+    /// own table, minimised, is the same one, and D^q is the complement of the letters that
+    /// stay or fall into the trap.
+    #[test]
+    fn the_table_from_the_guards_is_the_translations(text in formula()) {
+        let spec = tlc::load_formula(&Source::new("<formula>", text.as_str())).unwrap();
+        let root = spec.root().unwrap();
+        let task = compile_task(&spec, root, DEFAULT_MAX_STATES).unwrap();
+        let a = task.automaton;
+        let limits = Limits::new(DEFAULT_MAX_STATES);
+        let direct = translate(&spec.task(root).formula, &task.atoms, &limits).unwrap().minimize();
+        prop_assert_eq!(a.dfa(), &direct, "{}", text);
+        for q in 0..a.len() as u32 {
+            let stays = direct
+                .edges(q)
+                .iter()
+                .filter(|(t, _)| *t == q || Some(*t) == a.trap())
+                .fold(Letters::none(direct.atoms()), |acc, (_, l)| acc.or(l));
+            prop_assert_eq!(a.progress_letters(q), stays.not(), "{} state {}", text, q);
+        }
     }
 }
 

@@ -249,10 +249,6 @@ impl Automaton {
         self.accepting.len()
     }
 
-    /// The number of atoms its letters read.
-    pub fn atoms(&self) -> usize {
-        self.atoms
-    }
 
     /// Always false: an automaton has its initial state.
     pub fn is_empty(&self) -> bool {
