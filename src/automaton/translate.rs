@@ -74,23 +74,38 @@ pub(crate) fn translate_symbolic(
     let mut out = Vec::new();
     // the state whose edges last went to each state, and where that edge is
     let mut slot: Vec<(u32, usize)> = Vec::new();
+    // the state each cut (by number) simplifies to, once met: cuts recur in many states' lists
+    let mut state_of_cut: Vec<u32> = Vec::new();
+    let mut classes = Vec::new();
     let mut i = 0;
     while i < states.len() {
         limits.check(states.len(), states.len() - i)?;
         let expansion = t.expand_state(states[i])?;
         let mut edges: Vec<(u32, u32)> = Vec::new();
-        for (class, next) in t.classes(expansion) {
-            let next = t.simplify(next);
-            let next = t.drop_exists(next);
-            let id = match ids.get(&next) {
-                Some(&id) => id,
-                None => {
-                    limits.check_states(states.len() + 1)?;
-                    let id = states.len() as u32;
-                    ids.insert(next, id);
-                    states.push(next);
+        t.numbered_classes(expansion, &mut classes);
+        for &(cut, class) in &classes {
+            let cut = cut as usize;
+            if state_of_cut.len() <= cut {
+                state_of_cut.resize(cut + 1, u32::MAX);
+            }
+            let id = match state_of_cut[cut] {
+                u32::MAX => {
+                    let next = t.simplify(t.classes.cuts[cut]);
+                    let next = t.drop_exists(next);
+                    let id = match ids.get(&next) {
+                        Some(&id) => id,
+                        None => {
+                            limits.check_states(states.len() + 1)?;
+                            let id = states.len() as u32;
+                            ids.insert(next, id);
+                            states.push(next);
+                            id
+                        }
+                    };
+                    state_of_cut[cut] = id;
                     id
                 }
+                id => id,
             };
             // two cuts may simplify to one state: their classes are joined
             if slot.len() <= id as usize {
@@ -593,11 +608,21 @@ impl Translator {
     /// children's (see [`Classes`]), so the work follows the classes' diagrams, and the nodes
     /// that states share are paid for once.
     fn classes(&mut self, expansion: u32) -> Vec<(u32, u32)> {
-        let n = self.atoms as u32;
-        if self.bdd.var(expansion) >= n {
+        if self.bdd.var(expansion) >= self.atoms as u32 {
             return vec![(TRUE, expansion)];
         }
+        let mut numbered = Vec::new();
+        self.numbered_classes(expansion, &mut numbered);
+        numbered.into_iter().map(|(cut, class)| (class, self.classes.cuts[cut as usize])).collect()
+    }
+
+    /// [`classes`](Self::classes) into `out`, as (cut number, class) pairs (see [`Classes`]).
+    fn numbered_classes(&mut self, expansion: u32, out: &mut Vec<(u32, u32)>) {
+        let n = self.atoms as u32;
         let c = &mut self.classes;
+        if c.listed.get(expansion).is_none() && self.bdd.var(expansion) >= n {
+            c.number(expansion);
+        }
         if c.listed.get(expansion).is_none() {
             let is_leaf = |m: &Manager, p: u32| m.var(p) >= n || c.listed.get(p).is_some();
             let mut order = std::mem::take(&mut c.order);
@@ -614,11 +639,8 @@ impl Translator {
             }
             c.order = order;
         }
-        let (from, to) = c.spans[c.listed.get(expansion).expect("listed") as usize];
-        c.entries[from as usize..to as usize]
-            .iter()
-            .map(|&(cut, class)| (class, c.cuts[cut as usize]))
-            .collect()
+        out.clear();
+        out.extend_from_slice(&c.entries[c.span(expansion)]);
     }
 
     /// `exists` dropped where another obligation stands beside it: writing the state as
