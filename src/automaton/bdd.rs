@@ -24,6 +24,8 @@ enum Op {
     And,
     Or,
     AndNot,
+    /// A cofactor: (f, 2 var + value) is f with `var` fixed to `value`.
+    Restrict,
 }
 
 /// Hash-consed diagrams with a computed table.
@@ -39,10 +41,10 @@ pub(crate) struct Manager {
     /// The smallest satisfying valuation of each node, once asked for (see
     /// [`min_letter`](Self::min_letter)): `None` until then.
     min_letters: Vec<Option<Option<u64>>>,
-    /// Scratch space of [`restrict`](Self::restrict), [`support`](Self::support) and
-    /// [`contains_cube`](Self::contains_cube), empty between calls.
+    /// Scratch space of [`support`](Self::support) and [`contains_cube`](Self::contains_cube),
+    /// empty between calls.
     scratch: NodeMap,
-    /// The stacks of [`apply`](Self::apply), [`restrict`](Self::restrict),
+    /// The stacks of [`apply`](Self::apply), [`cofactor`](Self::cofactor),
     /// [`support`](Self::support) and [`post_order`](Self::post_order), empty between calls:
     /// most calls are on small diagrams, where allocating them would be most of the cost.
     frames: Vec<Frame>,
@@ -274,51 +276,45 @@ impl Manager {
     /// `f` with the variables of `values` fixed (`values` sorted by variable).
     pub(crate) fn restrict(&mut self, f: u32, values: &[(u32, bool)]) -> u32 {
         debug_assert!(values.windows(2).all(|w| w[0].0 < w[1].0));
-        let Some(&(last, _)) = values.last() else {
-            return f;
-        };
-        // each node's image, in the manager's scratch map (taken out while `mk` runs)
-        let mut memo = std::mem::take(&mut self.scratch);
-        memo.clear();
-        let mut stack = std::mem::take(&mut self.walk);
-        stack.push((f, false));
-        while let Some((g, expanded)) = stack.pop() {
-            if memo.get(g).is_some() {
-                continue;
-            }
-            let (v, low, high) = self.nodes[g as usize];
-            if v > last {
-                memo.insert(g, g);
-                continue;
-            }
-            if let Ok(i) = values.binary_search_by_key(&v, |&(var, _)| var) {
-                let child = if values[i].1 { high } else { low };
-                match memo.get(child) {
-                    Some(r) => memo.insert(g, r),
-                    None => {
-                        stack.push((g, true));
-                        stack.push((child, false));
+        values.iter().rev().fold(f, |g, &(var, value)| self.cofactor(g, var, value))
+    }
+
+    /// `f` with `var` fixed to `value`. Results are kept in the computed table, node by node,
+    /// so the cofactors of diagrams that share nodes share their work.
+    fn cofactor(&mut self, f: u32, var: u32, value: bool) -> u32 {
+        let code = var << 1 | u32::from(value);
+        let mut stack = std::mem::take(&mut self.frames);
+        let mut results = std::mem::take(&mut self.results);
+        stack.push(Frame::Call(f, code));
+        while let Some(frame) = stack.pop() {
+            match frame {
+                Frame::Call(g, _) => {
+                    let (v, low, high) = self.nodes[g as usize];
+                    // the terminals' variable is above every variable
+                    if v > var {
+                        results.push(g);
+                    } else if v == var {
+                        results.push(if value { high } else { low });
+                    } else if let Some(r) = self.cached(Op::Restrict, g, code) {
+                        results.push(r);
+                    } else {
+                        stack.push(Frame::Build(v, g, code));
+                        stack.push(Frame::Call(high, code));
+                        stack.push(Frame::Call(low, code));
                     }
                 }
-                continue;
-            }
-            match (memo.get(low), memo.get(high)) {
-                (Some(lo), Some(hi)) => {
-                    let r = self.mk(v, lo, hi);
-                    memo.insert(g, r);
-                }
-                _ if expanded => unreachable!("children are done before their parent"),
-                _ => {
-                    stack.push((g, true));
-                    stack.push((low, false));
-                    stack.push((high, false));
+                Frame::Build(v, g, _) => {
+                    let high = results.pop().expect("the high result");
+                    let low = results.pop().expect("the low result");
+                    let r = self.mk(v, low, high);
+                    self.cache(Op::Restrict, g, code, r);
+                    results.push(r);
                 }
             }
         }
-        let r = memo.get(f).expect("the root is done");
-        memo.clear();
-        self.scratch = memo;
-        self.walk = stack;
+        let r = results.pop().expect("the result");
+        self.frames = stack;
+        self.results = results;
         r
     }
 

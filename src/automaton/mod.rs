@@ -249,7 +249,6 @@ impl Automaton {
         self.accepting.len()
     }
 
-
     /// Always false: an automaton has its initial state.
     pub fn is_empty(&self) -> bool {
         false

@@ -355,14 +355,15 @@ impl Translator {
         // whether each pair of the state's obligations is implied, found when a rule first
         // needs it (the support only shrinks)
         let mut implied: Vec<Option<bool>> = vec![None; k * k];
-        let at = |o: u32| initial.binary_search(&o).expect("in the support");
         let mut support = initial.clone();
+        // where each obligation of the support is in `initial`
+        let mut at: Vec<usize> = (0..k).collect();
         let mut s = state;
         'again: loop {
             for x in 0..support.len() {
                 for y in 0..support.len() {
                     let (a, b) = (support[x], support[y]);
-                    let known = &mut implied[at(a) * k + at(b)];
+                    let known = &mut implied[at[x] * k + at[y]];
                     if !*known.get_or_insert_with(|| self.obligation_implies(a, b)) {
                         continue;
                     }
@@ -390,6 +391,12 @@ impl Translator {
                     }
                     s = next;
                     support = self.obligations_of(s);
+                    let mut i = 0;
+                    at.clear();
+                    for &o in &support {
+                        i += initial[i..].partition_point(|&p| p < o);
+                        at.push(i);
+                    }
                     continue 'again;
                 }
             }
