@@ -223,13 +223,37 @@ impl Manager {
         }
     }
 
+    /// `op` on (f, g), by Shannon expansion with the computed table (for [`Op::Restrict`], g is
+    /// the code of the variable and value fixed).
     fn apply(&mut self, op: Op, f: u32, g: u32) -> u32 {
-        let key = |f: u32, g: u32| if f <= g || op == Op::AndNot { (f, g) } else { (g, f) };
+        let key = |f: u32, g: u32| {
+            if f <= g || matches!(op, Op::AndNot | Op::Restrict) {
+                (f, g)
+            } else {
+                (g, f)
+            }
+        };
         let mut stack = std::mem::take(&mut self.frames);
         let mut results = std::mem::take(&mut self.results);
         stack.push(Frame::Call(f, g));
         while let Some(frame) = stack.pop() {
             match frame {
+                Frame::Call(f, code) if op == Op::Restrict => {
+                    let (v, low, high) = self.nodes[f as usize];
+                    let var = code >> 1;
+                    // the terminals' variable is above every variable
+                    if v > var {
+                        results.push(f);
+                    } else if v == var {
+                        results.push(if code & 1 == 1 { high } else { low });
+                    } else if let Some(r) = self.cached(op, f, code) {
+                        results.push(r);
+                    } else {
+                        stack.push(Frame::Build(v, f, code));
+                        stack.push(Frame::Call(high, code));
+                        stack.push(Frame::Call(low, code));
+                    }
+                }
                 Frame::Call(f, g) => {
                     if let Some(r) = Self::terminal_case(op, f, g) {
                         results.push(r);
@@ -282,40 +306,7 @@ impl Manager {
     /// `f` with `var` fixed to `value`. Results are kept in the computed table, node by node,
     /// so the cofactors of diagrams that share nodes share their work.
     fn cofactor(&mut self, f: u32, var: u32, value: bool) -> u32 {
-        let code = var << 1 | u32::from(value);
-        let mut stack = std::mem::take(&mut self.frames);
-        let mut results = std::mem::take(&mut self.results);
-        stack.push(Frame::Call(f, code));
-        while let Some(frame) = stack.pop() {
-            match frame {
-                Frame::Call(g, _) => {
-                    let (v, low, high) = self.nodes[g as usize];
-                    // the terminals' variable is above every variable
-                    if v > var {
-                        results.push(g);
-                    } else if v == var {
-                        results.push(if value { high } else { low });
-                    } else if let Some(r) = self.cached(Op::Restrict, g, code) {
-                        results.push(r);
-                    } else {
-                        stack.push(Frame::Build(v, g, code));
-                        stack.push(Frame::Call(high, code));
-                        stack.push(Frame::Call(low, code));
-                    }
-                }
-                Frame::Build(v, g, _) => {
-                    let high = results.pop().expect("the high result");
-                    let low = results.pop().expect("the low result");
-                    let r = self.mk(v, low, high);
-                    self.cache(Op::Restrict, g, code, r);
-                    results.push(r);
-                }
-            }
-        }
-        let r = results.pop().expect("the result");
-        self.frames = stack;
-        self.results = results;
-        r
+        self.apply(Op::Restrict, f, var << 1 | u32::from(value))
     }
 
     /// The nodes reachable from `f` into `order`, children before parents (so `f` last), not
