@@ -499,7 +499,7 @@ impl NodeMap {
     /// Gives node `p` the number `v` (below `u32::MAX`).
     pub(crate) fn insert(&mut self, p: u32, v: u32) {
         if self.value.len() <= p as usize {
-            self.value.resize((p as usize + 1).next_power_of_two(), u32::MAX);
+            self.value.resize((p as usize + 1).next_power_of_two().max(256), u32::MAX);
         }
         if self.value[p as usize] == u32::MAX {
             self.keys.push(p);

@@ -466,9 +466,10 @@ impl Symbolic {
             }
         }
         let mut number = vec![NONE; self.accepting.len()];
-        let mut representative = vec![start];
+        let mut representative = Vec::with_capacity(reachable.len());
+        representative.push(start);
         number[block_of[start as usize] as usize] = 0;
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(reachable.len());
         // where each block's edge is in `by_block`: (state, index), valid for that state only
         let mut slot = vec![(NONE, 0usize); self.accepting.len()];
         let mut by_block: Vec<(u32, u32)> = Vec::new();
@@ -664,7 +665,8 @@ impl Symbolic {
 fn reachable_from<L>(out: &[Vec<(u32, L)>], start: u32) -> Vec<u32> {
     let mut seen = vec![false; out.len()];
     seen[start as usize] = true;
-    let mut order = vec![start];
+    let mut order = Vec::with_capacity(out.len());
+    order.push(start);
     let mut i = 0;
     while i < order.len() {
         for (t, _) in &out[order[i] as usize] {

@@ -81,8 +81,8 @@ pub(crate) fn translate_symbolic(
     while i < states.len() {
         limits.check(states.len(), states.len() - i)?;
         let expansion = t.expand_state(states[i])?;
-        let mut edges: Vec<(u32, u32)> = Vec::new();
         t.numbered_classes(expansion, &mut classes);
+        let mut edges: Vec<(u32, u32)> = Vec::with_capacity(classes.len());
         for &(cut, class) in &classes {
             let cut = cut as usize;
             if state_of_cut.len() <= cut {
@@ -163,6 +163,9 @@ struct Translator {
     place: NodeMap,
     /// The memo of [`classes`](Self::classes).
     classes: Classes,
+    /// Scratch space of [`simplify_successors`](Self::simplify_successors): the nodes in
+    /// post-order, and their images.
+    successors_scratch: (Vec<u32>, Vec<u32>),
 }
 
 /// The letter classes of every atoms' node that [`Translator::classes`] has met, kept for the
@@ -209,6 +212,7 @@ impl Translator {
             keep_alive: Vec::new(),
             place: NodeMap::default(),
             classes: Classes::default(),
+            successors_scratch: Default::default(),
         };
         t.exists = t.intern(Obligation::Formula(Formula::exists())).expect("room for one");
         t
@@ -423,9 +427,9 @@ impl Translator {
     fn simplify_successors(&mut self, expansion: u32) -> u32 {
         let n = self.atoms as u32;
         let mut place = std::mem::take(&mut self.place);
-        let mut order = Vec::new();
+        let (mut order, mut image) = std::mem::take(&mut self.successors_scratch);
         self.bdd.post_order(expansion, |m, p| m.var(p) >= n, &mut place, &mut order);
-        let mut image: Vec<u32> = Vec::with_capacity(order.len());
+        image.clear();
         for &p in &order {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
             let node = if var >= n {
@@ -438,7 +442,9 @@ impl Translator {
             image.push(node);
         }
         self.place = place;
-        *image.last().expect("the expansion comes last")
+        let root = *image.last().expect("the expansion comes last");
+        self.successors_scratch = (order, image);
+        root
     }
 
     fn obligation(&mut self, k: u32) -> u32 {
