@@ -137,6 +137,14 @@ impl Guard {
         self.cubes.iter().fold(Letters::none(atoms), |acc, c| acc.or(&c.letters(atoms)))
     }
 
+    /// The guard's letters, as a diagram of `bdd` (variable i atom i).
+    pub(crate) fn diagram(&self, bdd: &mut Manager) -> u32 {
+        self.cubes.iter().fold(FALSE, |f, c| {
+            let c = bdd.cube(c.care, c.value);
+            bdd.or(f, c)
+        })
+    }
+
     /// The cubes, in print order.
     pub fn cubes(&self) -> &[Cube] {
         &self.cubes
@@ -266,10 +274,8 @@ impl Guards {
     /// [`Guard::from_letters`].
     pub fn guard(&mut self, letters: &Letters) -> Guard {
         debug_assert_eq!(letters.atoms(), self.atoms as usize);
-        Self::trivial(letters).unwrap_or_else(|| {
-            let f = letters.to_manager(&mut self.bdd);
-            self.general(f)
-        })
+        let f = letters.to_manager(&mut self.bdd);
+        self.guard_of(f)
     }
 
     /// The guard of diagram `f` of the manager given to [`with_manager`](Self::with_manager).
@@ -281,14 +287,6 @@ impl Guards {
             Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
             None => self.general(f),
         }
-    }
-
-    /// The guard of no letter or of one cube.
-    fn trivial(letters: &Letters) -> Option<Guard> {
-        if letters.is_empty() {
-            return Some(Guard { cubes: SmallVec::new() });
-        }
-        letters.as_cube().map(|(care, value)| Guard { cubes: smallvec![Cube::new(care, value)] })
     }
 
     fn general(&mut self, f: u32) -> Guard {

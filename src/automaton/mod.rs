@@ -202,19 +202,12 @@ impl Automaton {
         self.dfa.get_or_init(|| {
             let mut bdd = Manager::new();
             let mut export = Export::default();
+            let mut letters = |e: &Edge| {
+                let f = e.guard.diagram(&mut bdd);
+                (e.to, export.letters(self.atoms, &bdd, f))
+            };
             let out = (0..self.len() as u32)
-                .map(|s| {
-                    self.edges_of(s)
-                        .iter()
-                        .map(|e| {
-                            let f = e.guard.cubes().iter().fold(bdd::FALSE, |f, c| {
-                                let c = bdd.cube(c.care(), c.value());
-                                bdd.or(f, c)
-                            });
-                            (e.to, export.letters(self.atoms, &bdd, f))
-                        })
-                        .collect()
-                })
+                .map(|s| self.edges_of(s).iter().map(&mut letters).collect())
                 .collect();
             Dfa::new(self.atoms, out, self.accepting.clone())
         })
@@ -298,10 +291,8 @@ impl Automaton {
         let mut bdd = Manager::new();
         let mut stays = bdd::FALSE;
         for e in self.edges_of(state).iter().filter(|e| e.to == state || Some(e.to) == self.trap) {
-            for c in e.guard.cubes() {
-                let c = bdd.cube(c.care(), c.value());
-                stays = bdd.or(stays, c);
-            }
+            let g = e.guard.diagram(&mut bdd);
+            stays = bdd.or(stays, g);
         }
         let f = bdd.and_not(bdd::TRUE, stays);
         (bdd, f)

@@ -633,9 +633,7 @@ impl Translator {
     fn numbered_classes(&mut self, expansion: u32, out: &mut Vec<(u32, u32)>) {
         let n = self.atoms as u32;
         let c = &mut self.classes;
-        if c.listed.get(expansion).is_none() && self.bdd.var(expansion) >= n {
-            c.number(expansion);
-        }
+        // (an expansion that is itself a cut is the one leaf of its walk, and gets numbered)
         if c.listed.get(expansion).is_none() {
             let is_leaf = |m: &Manager, p: u32| m.var(p) >= n || c.listed.get(p).is_some();
             let mut order = std::mem::take(&mut c.order);
