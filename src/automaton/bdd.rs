@@ -28,6 +28,42 @@ enum Op {
     Restrict,
 }
 
+/// A set of letters of a manager: the cube (`care`, `value`) when the set is one (`TRUE` is the
+/// cube without literals), else a diagram, never a cube, of the manager at hand.
+///
+/// A set that is a cube is never kept as a diagram, so two labels are the same set exactly when
+/// they are equal, as diagrams of one manager are. Letter classes are cubes more often than not,
+/// and a cube costs no node of the manager: building it, its smallest letter and its guard are
+/// bit operations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(crate) struct Label {
+    care: u64,
+    /// The cube's values, within `care`; for a diagram (`care` = 0), its id + 1.
+    value: u64,
+}
+
+impl Label {
+    /// The empty set.
+    pub(crate) const FALSE: Label = Label { care: 0, value: FALSE as u64 + 1 };
+    /// Every letter.
+    pub(crate) const TRUE: Label = Label { care: 0, value: 0 };
+
+    /// The cube `(care, value)` (bits of `value` outside `care` are ignored).
+    pub(crate) fn cube(care: u64, value: u64) -> Label {
+        Label { care, value: value & care }
+    }
+
+    /// The label as a cube `(care, value)`, if it is one.
+    pub(crate) fn as_cube(self) -> Option<(u64, u64)> {
+        (self.care != 0 || self.value == 0).then_some((self.care, self.value))
+    }
+
+    /// The diagram of a label that is not a cube.
+    fn diagram(self) -> Option<u32> {
+        (self.care == 0 && self.value != 0).then(|| (self.value - 1) as u32)
+    }
+}
+
 /// Hash-consed diagrams with a computed table.
 pub(crate) struct Manager {
     /// (variable, low, high) of each node; 0 and 1 are the terminals.
@@ -376,6 +412,66 @@ impl Manager {
         f
     }
 
+    /// The label of diagram `f`.
+    pub(crate) fn label(&self, f: u32) -> Label {
+        match self.as_cube(f) {
+            Some((care, value)) => Label::cube(care, value),
+            None => Label { care: 0, value: u64::from(f) + 1 },
+        }
+    }
+
+    /// The diagram of label `l`.
+    pub(crate) fn diagram(&mut self, l: Label) -> u32 {
+        match l.diagram() {
+            Some(f) => f,
+            None => self.cube(l.care, l.value),
+        }
+    }
+
+    /// The label `var ? high : low` (both below `var`).
+    pub(crate) fn mk_label(&mut self, var: u32, low: Label, high: Label) -> Label {
+        let bit = 1u64 << var;
+        if low == high {
+            low
+        } else if low == Label::FALSE && high.as_cube().is_some() {
+            Label::cube(high.care | bit, high.value | bit)
+        } else if high == Label::FALSE && low.as_cube().is_some() {
+            Label::cube(low.care | bit, low.value)
+        } else {
+            // two different non-empty children, or a child that is not a cube: not a cube
+            let (low, high) = (self.diagram(low), self.diagram(high));
+            let f = self.mk(var, low, high);
+            Label { care: 0, value: u64::from(f) + 1 }
+        }
+    }
+
+    /// The union of two labels.
+    pub(crate) fn or_label(&mut self, a: Label, b: Label) -> Label {
+        if let (Some((ca, va)), Some((cb, vb))) = (a.as_cube(), b.as_cube()) {
+            if ca & !cb == 0 && (va ^ vb) & ca == 0 {
+                return a; // b is within a
+            }
+            if cb & !ca == 0 && (va ^ vb) & cb == 0 {
+                return b;
+            }
+            let differ = va ^ vb;
+            if ca == cb && differ.count_ones() == 1 {
+                return Label::cube(ca & !differ, va);
+            }
+        }
+        let (f, g) = (self.diagram(a), self.diagram(b));
+        let r = self.or(f, g);
+        self.label(r)
+    }
+
+    /// The smallest letter of `l`, read as a number, or `None` if `l` is empty.
+    pub(crate) fn min_letter_of(&mut self, l: Label) -> Option<u64> {
+        match l.diagram() {
+            Some(f) => self.min_letter(f),
+            None => Some(l.value),
+        }
+    }
+
     /// `f` as a cube `(care, value)` if it is one (`TRUE` is the cube with no literal), else
     /// `None`.
     pub(crate) fn as_cube(&self, f: u32) -> Option<(u64, u64)> {
@@ -560,5 +656,49 @@ mod tests {
         let fa = m.and(f, nx[3]);
         let expect_fa = (0..16).map(|l| expect(l) && l & 8 == 0).collect::<Vec<_>>();
         assert_eq!(table(&m, fa, n), expect_fa);
+    }
+
+    /// The labels' operations agree with the diagrams', and a set is a cube label exactly when
+    /// it is a cube, over every pair of sets of 3 variables that two cubes or a diagram make.
+    #[test]
+    fn labels_agree_with_diagrams_and_are_canonical() {
+        let mut m = Manager::new();
+        let n = 3u32;
+        // every cube over 3 variables (care, value within care), and some sets that are not
+        let mut sets: Vec<u32> = Vec::new();
+        for care in 0..8u64 {
+            for value in 0..8u64 {
+                if value & !care == 0 {
+                    sets.push(m.cube(care, value));
+                }
+            }
+        }
+        let (x0, x1, x2) = (m.literal(0, true), m.literal(1, true), m.literal(2, false));
+        let x01 = m.or(x0, x1);
+        let x012 = m.and(x01, x2);
+        sets.extend([FALSE, x01, x012]);
+        let is_cube = |m: &Manager, f: u32| {
+            let t = table(m, f, n);
+            (0..8u64).any(|care| {
+                (0..8u64)
+                    .filter(|v| v & !care == 0)
+                    .any(|value| (0..8u64).all(|l| t[l as usize] == (l & care == value)))
+            })
+        };
+        for &f in &sets {
+            let l = m.label(f);
+            assert_eq!(l.as_cube().is_some(), is_cube(&m, f), "cube or not: {f}");
+            assert_eq!(m.diagram(l), f);
+            for &g in &sets {
+                let k = m.label(g);
+                let or = m.or(f, g);
+                assert_eq!(m.or_label(l, k), m.label(or));
+                let (low, high) = (m.restrict(f, &[(0, false)]), m.restrict(g, &[(0, true)]));
+                let (low_l, high_l) = (m.label(low), m.label(high));
+                let node = m.mk(0, low, high);
+                assert_eq!(m.mk_label(0, low_l, high_l), m.label(node));
+                assert_eq!(m.min_letter_of(l), m.min_letter(f));
+            }
+        }
     }
 }

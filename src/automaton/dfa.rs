@@ -3,15 +3,16 @@
 //!
 //! Every edge carries a [`Letters`] diagram, so no operation here enumerates the 2^atoms
 //! letters: the cost follows the states and edges. The translation's DFA comes as a
-//! [`Symbolic`] one instead, its edges diagrams of the translator's own manager, and is
-//! minimised on those; the minimal DFA's guards are computed on them too, so a compiled
-//! automaton's letter sets are never copied out edge by edge.
+//! [`Symbolic`] one instead, its edges [`Label`]s of the translator's own manager (a cube as
+//! two words, any other set as a diagram), and is minimised on those; the minimal DFA's guards
+//! are computed on them too, so a compiled automaton's letter sets are never copied out edge
+//! by edge, and an edge whose letters are a cube costs no node at all.
 
 use std::collections::VecDeque;
 
 use rustc_hash::FxHashMap;
 
-use super::bdd::{Manager, FALSE};
+use super::bdd::{Label, Manager};
 use super::letters::{Export, Input, Letters};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
@@ -163,7 +164,7 @@ impl Dfa {
     /// splitters (the last one's sets follow from the others'), so each state is in a splitter
     /// O(log n) times: O(m log n) operations on letter sets for m edges.
     pub fn minimize(&self) -> Dfa {
-        self.minimize_symbolic().to_dfa()
+        self.minimize_symbolic().into_dfa()
     }
 
     /// [`minimize`](Self::minimize), with the result's edge letters as diagrams of one manager.
@@ -172,7 +173,15 @@ impl Dfa {
         let out = self
             .out
             .iter()
-            .map(|edges| edges.iter().map(|(t, l)| (*t, l.to_manager(&mut bdd))).collect())
+            .map(|edges| {
+                edges
+                    .iter()
+                    .map(|(t, l)| {
+                        let f = l.to_manager(&mut bdd);
+                        (*t, bdd.label(f))
+                    })
+                    .collect()
+            })
             .collect();
         Symbolic { atoms: self.atoms, bdd, out, accepting: self.accepting.clone() }.minimize()
     }
@@ -410,28 +419,35 @@ impl Nfa {
     }
 }
 
-/// A complete DFA whose edges' letters are diagrams of one manager (the translator's, or one
+/// A complete DFA whose edges' letters are labels of one manager (the translator's, or one
 /// made for minimisation): each state's edges (target, letters) are ordered by target, with
 /// non-empty, pairwise disjoint letters that cover every letter.
 pub(crate) struct Symbolic {
     pub(crate) atoms: usize,
     pub(crate) bdd: Manager,
-    pub(crate) out: Vec<Vec<(u32, u32)>>,
+    pub(crate) out: Vec<Vec<(u32, Label)>>,
     pub(crate) accepting: Vec<bool>,
 }
 
 impl Symbolic {
     /// The same automaton with [`Letters`] edges.
-    pub(crate) fn to_dfa(&self) -> Dfa {
+    pub(crate) fn into_dfa(mut self) -> Dfa {
         let mut export = Export::default();
+        let bdd = &mut self.bdd;
         let out = self
             .out
             .iter()
             .map(|edges| {
-                edges.iter().map(|&(t, l)| (t, export.letters(self.atoms, &self.bdd, l))).collect()
+                edges
+                    .iter()
+                    .map(|&(t, l)| {
+                        let f = bdd.diagram(l);
+                        (t, export.letters(self.atoms, bdd, f))
+                    })
+                    .collect()
             })
             .collect();
-        Dfa { atoms: self.atoms, out, accepting: self.accepting.clone() }
+        Dfa { atoms: self.atoms, out, accepting: self.accepting }
     }
 
     /// The minimal DFA, as [`Dfa::minimize`] describes it, its edges' letters diagrams of this
@@ -472,9 +488,8 @@ impl Symbolic {
         let mut out = Vec::with_capacity(reachable.len());
         // where each block's edge is in `by_block`: (state, index), valid for that state only
         let mut slot = vec![(NONE, 0usize); self.accepting.len()];
-        let mut by_block: Vec<(u32, u32)> = Vec::new();
-        let mut keyed: Vec<(u64, u32, u32)> = Vec::new();
-        let mut edges: Vec<(u32, u32)> = Vec::new();
+        let mut by_block: Vec<(u32, Label)> = Vec::new();
+        let mut keyed: Vec<(u64, u32)> = Vec::new();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
@@ -483,30 +498,31 @@ impl Symbolic {
             for &(t, l) in &self.out[s as usize] {
                 let b = block_of[t as usize];
                 match slot[b as usize] {
-                    (from, j) if from == s => by_block[j].1 = bdd.or(by_block[j].1, l),
+                    (from, j) if from == s => by_block[j].1 = bdd.or_label(by_block[j].1, l),
                     _ => {
                         slot[b as usize] = (s, by_block.len());
                         by_block.push((b, l));
                     }
                 }
             }
+            // the blocks met here first are numbered in the order of their smallest letters
             keyed.clear();
-            keyed.extend(
-                by_block
-                    .iter()
-                    .map(|&(b, l)| (bdd.min_letter(l).expect("edges are not empty"), b, l)),
-            );
-            keyed.sort_unstable_by_key(|&(m, ..)| m);
-            edges.clear();
-            for &(_, b, l) in &keyed {
+            for &(b, l) in &by_block {
                 if number[b as usize] == NONE {
-                    number[b as usize] = representative.len() as u32;
-                    representative.push(member[b as usize]);
+                    keyed.push((bdd.min_letter_of(l).expect("edges are not empty"), b));
                 }
-                edges.push((number[b as usize], l));
             }
+            keyed.sort_unstable_by_key(|&(m, _)| m);
+            for &(_, b) in &keyed {
+                number[b as usize] = representative.len() as u32;
+                representative.push(member[b as usize]);
+            }
+            // (in the state's own list, which is no longer read: no new memory to touch)
+            let mut edges = std::mem::take(&mut self.out[s as usize]);
+            edges.clear();
+            edges.extend(by_block.iter().map(|&(b, l)| (number[b as usize], l)));
             edges.sort_unstable_by_key(|&(t, _)| t);
-            out.push(edges.clone());
+            out.push(edges);
             i += 1;
         }
         let accepting = representative.iter().map(|&s| self.accepting[s as usize]).collect();
@@ -537,7 +553,7 @@ impl Symbolic {
             }
             blocks.push(members);
         }
-        // each state's incoming edges as (source, label), as one flat list
+        // each state's incoming edges as (source, index among its edges), as one flat list
         let mut start = vec![0u32; n + 1];
         for &s in reachable {
             for (t, _) in &self.out[s as usize] {
@@ -550,8 +566,8 @@ impl Symbolic {
         let mut fill = start.clone();
         let mut incoming = vec![(0u32, 0u32); start[n] as usize];
         for &s in reachable {
-            for &(t, l) in &self.out[s as usize] {
-                incoming[fill[t as usize] as usize] = (s, l);
+            for (k, &(t, _)) in self.out[s as usize].iter().enumerate() {
+                incoming[fill[t as usize] as usize] = (s, k as u32);
                 fill[t as usize] += 1;
             }
         }
@@ -570,20 +586,24 @@ impl Symbolic {
         }
         // the letters from each predecessor into the splitter: (round, letters), valid in that
         // round only; and the predecessors met in the round
-        let mut into = vec![(u32::MAX, FALSE); n];
+        let mut into = vec![(u32::MAX, Label::FALSE); n];
         let mut predecessors: Vec<u32> = Vec::new();
-        let mut triples: Vec<(u32, u32, u32)> = Vec::new();
+        let mut triples: Vec<(u32, Label, u32)> = Vec::new();
         // a touched block's groups of equal letters: (first state, range in `triples`)
         let mut groups: Vec<(u32, usize, usize)> = Vec::new();
         let mut round = 0u32;
         while let Some(splitter) = work.pop_front() {
+            if blocks.len() == reachable.len() {
+                break; // every block is one state: nothing is left to split
+            }
             in_work[splitter as usize] = false;
             predecessors.clear();
             for &t in &blocks[splitter as usize] {
-                for &(s, l) in incoming_of(t) {
+                for &(s, k) in incoming_of(t) {
+                    let l = self.out[s as usize][k as usize].1;
                     let entry = &mut into[s as usize];
                     if entry.0 == round {
-                        entry.1 = bdd.or(entry.1, l);
+                        entry.1 = bdd.or_label(entry.1, l);
                     } else {
                         *entry = (round, l);
                         predecessors.push(s);
@@ -600,13 +620,13 @@ impl Symbolic {
             let mut first = 0;
             while first < triples.len() {
                 let b = triples[first].0;
-                let end = first + triples[first..].partition_point(|&(c, ..)| c == b);
+                let end = first + triples[first..].iter().take_while(|&&(c, ..)| c == b).count();
                 let size = blocks[b as usize].len();
                 groups.clear();
                 let mut g = first;
                 while g < end {
                     let l = triples[g].1;
-                    let g_end = g + triples[g..end].partition_point(|&(_, m, _)| m == l);
+                    let g_end = g + triples[g..end].iter().take_while(|&&(_, m, _)| m == l).count();
                     groups.push((triples[g].2, g, g_end));
                     g = g_end;
                 }

@@ -15,7 +15,7 @@
 use rustc_hash::FxHashMap;
 use smallvec::{smallvec, SmallVec};
 
-use super::bdd::{Manager, FALSE, TRUE};
+use super::bdd::{Label, Manager, FALSE, TRUE};
 use super::letters::Letters;
 
 /// The most prime implicants enumerated for one guard before the cover falls back to
@@ -286,6 +286,17 @@ impl Guards {
         match self.bdd.as_cube(f) {
             Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
             None => self.general(f),
+        }
+    }
+
+    /// The guard of label `l` of the manager given to [`with_manager`](Self::with_manager).
+    pub(crate) fn guard_of_label(&mut self, l: Label) -> Guard {
+        match l.as_cube() {
+            Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
+            None => {
+                let f = self.bdd.diagram(l);
+                self.guard_of(f)
+            }
         }
     }
 

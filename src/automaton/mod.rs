@@ -75,12 +75,20 @@ pub struct Automaton {
     /// Where each state's edges start in `edges` (one more entry than states).
     first_edge: Vec<u32>,
     trap: Option<u32>,
+    /// The table [`step`](Self::step) reads, made at its first call (compiling and writing an
+    /// automaton never need it).
+    stepping: OnceLock<Stepping>,
+    dfa: OnceLock<Dfa>,
+}
+
+/// What [`Automaton::step`] reads.
+#[derive(Clone, Debug)]
+struct Stepping {
     /// Each state's cubes as (care, value, target), the guards' cubes in edge order: the
     /// first that a letter satisfies gives its successor (the guards are disjoint).
     cubes: Vec<(u64, u64, u32)>,
     /// Where each state's cubes start in `cubes` (one more entry than states).
     first_cube: Vec<u32>,
-    dfa: OnceLock<Dfa>,
 }
 
 /// Automata are equal when their states, accepting flags, edges and guards are.
@@ -104,7 +112,7 @@ impl Automaton {
         let mut guards = Guards::with_manager(atoms, bdd);
         for (s, state_edges) in out.iter().enumerate() {
             for &(to, label) in state_edges {
-                edges.push(Edge { from: s as u32, to, guard: guards.guard_of(label) });
+                edges.push(Edge { from: s as u32, to, guard: guards.guard_of_label(label) });
             }
         }
         Automaton::assemble(atoms, accepting, edges, OnceLock::new())
@@ -120,21 +128,14 @@ impl Automaton {
     ) -> Automaton {
         let n = accepting.len();
         let mut first_edge = vec![0u32; n + 1];
-        let mut first_cube = vec![0u32; n + 1];
         for e in &edges {
             first_edge[e.from as usize + 1] += 1;
-            first_cube[e.from as usize + 1] += e.guard.cubes().len() as u32;
         }
         for s in 0..n {
             first_edge[s + 1] += first_edge[s];
-            first_cube[s + 1] += first_cube[s];
         }
-        let mut cubes = Vec::with_capacity(first_cube[n] as usize);
-        for e in &edges {
-            cubes.extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
-        }
-        let mut a =
-            Automaton { atoms, accepting, edges, first_edge, trap: None, cubes, first_cube, dfa };
+        let stepping = OnceLock::new();
+        let mut a = Automaton { atoms, accepting, edges, first_edge, trap: None, stepping, dfa };
         // the first rejecting state whose only edge leads back to itself
         a.trap = (0..n as u32)
             .find(|&s| !a.is_accepting(s) && matches!(a.edges_of(s), [e] if e.to == s));
@@ -228,13 +229,30 @@ impl Automaton {
     /// The successor of `state` on `letter` (bit i is atom i), from the guards' cubes.
     #[inline]
     pub fn step(&self, state: u32, letter: u64) -> u32 {
-        let (a, b) = (self.first_cube[state as usize], self.first_cube[state as usize + 1]);
-        for &(care, value, to) in &self.cubes[a as usize..b as usize] {
+        let Stepping { cubes, first_cube } = self.stepping.get_or_init(|| self.stepping());
+        let (a, b) = (first_cube[state as usize], first_cube[state as usize + 1]);
+        for &(care, value, to) in &cubes[a as usize..b as usize] {
             if letter & care == value {
                 return to;
             }
         }
         unreachable!("the guards leaving a state cover every letter")
+    }
+
+    fn stepping(&self) -> Stepping {
+        let n = self.len();
+        let mut first_cube = vec![0u32; n + 1];
+        for e in &self.edges {
+            first_cube[e.from as usize + 1] += e.guard.cubes().len() as u32;
+        }
+        for s in 0..n {
+            first_cube[s + 1] += first_cube[s];
+        }
+        let mut cubes = Vec::with_capacity(first_cube[n] as usize);
+        for e in &self.edges {
+            cubes.extend(e.guard.cubes().iter().map(|c| (c.care(), c.value(), e.to)));
+        }
+        Stepping { cubes, first_cube }
     }
 
     /// The number of states.

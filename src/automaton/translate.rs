@@ -42,7 +42,7 @@ use std::collections::HashMap;
 
 use rustc_hash::FxHashMap;
 
-use super::bdd::{Manager, NodeMap, FALSE, TRUE};
+use super::bdd::{Label, Manager, NodeMap, FALSE, TRUE};
 use super::dfa::{Dfa, Symbolic};
 use super::Limits;
 use crate::error::{Error, ErrorKind, Result};
@@ -57,7 +57,7 @@ const MAX_IMPLICATION_CHECKS: usize = 2000;
 /// The DFA of `formula` over letters of `atoms` (bit i is `atoms[i]`), not yet minimised,
 /// within `limits`.
 pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<Dfa> {
-    Ok(translate_symbolic(formula, atoms, limits)?.to_dfa())
+    Ok(translate_symbolic(formula, atoms, limits)?.into_dfa())
 }
 
 /// [`translate`], with the edges' letters left as diagrams of the translator's manager.
@@ -82,7 +82,7 @@ pub(crate) fn translate_symbolic(
         limits.check(states.len(), states.len() - i)?;
         let expansion = t.expand_state(states[i])?;
         t.numbered_classes(expansion, &mut classes);
-        let mut edges: Vec<(u32, u32)> = Vec::with_capacity(classes.len());
+        let mut edges: Vec<(u32, Label)> = Vec::with_capacity(classes.len());
         for &(cut, class) in &classes {
             let cut = cut as usize;
             if state_of_cut.len() <= cut {
@@ -112,7 +112,7 @@ pub(crate) fn translate_symbolic(
                 slot.resize(states.len(), (u32::MAX, 0));
             }
             match slot[id as usize] {
-                (from, k) if from == i as u32 => edges[k].1 = t.bdd.or(edges[k].1, class),
+                (from, k) if from == i as u32 => edges[k].1 = t.bdd.or_label(edges[k].1, class),
                 _ => {
                     slot[id as usize] = (i as u32, edges.len());
                     edges.push((id, class));
@@ -182,15 +182,20 @@ struct Classes {
     /// The lists' ranges in `entries`.
     spans: Vec<(u32, u32)>,
     /// (cut number, class) pairs of all lists.
-    entries: Vec<(u32, u32)>,
+    entries: Vec<(u32, Label)>,
     /// The cuts by number.
     cuts: Vec<u32>,
     /// Per cut number, the merge that last wrote it (see `merge`) and the class it wrote.
-    slot: Vec<(u32, u32)>,
+    slot: Vec<(u32, Label)>,
     /// Counts the merges, two a merge.
     stamp: u32,
     /// The nodes of the expansion at hand, children first.
     order: Vec<u32>,
+    /// Per cut number, the walk over paths that last met it (by its `stamp`) and where its
+    /// class is in that walk's list.
+    at: Vec<(u32, u32)>,
+    /// The stack of the walk over paths: (node, the path's letters as a cube).
+    paths: Vec<(u32, u64, u64)>,
 }
 
 impl Translator {
@@ -626,11 +631,17 @@ impl Translator {
         }
         let mut numbered = Vec::new();
         self.numbered_classes(expansion, &mut numbered);
-        numbered.into_iter().map(|(cut, class)| (class, self.classes.cuts[cut as usize])).collect()
+        numbered
+            .into_iter()
+            .map(|(cut, class)| (self.bdd.diagram(class), self.classes.cuts[cut as usize]))
+            .collect()
     }
 
     /// [`classes`](Self::classes) into `out`, as (cut number, class) pairs (see [`Classes`]).
-    fn numbered_classes(&mut self, expansion: u32, out: &mut Vec<(u32, u32)>) {
+    fn numbered_classes(&mut self, expansion: u32, out: &mut Vec<(u32, Label)>) {
+        if self.classes.listed.get(expansion).is_none() && self.classes_by_paths(expansion, out) {
+            return;
+        }
         let n = self.atoms as u32;
         let c = &mut self.classes;
         // (an expansion that is itself a cut is the one leaf of its walk, and gets numbered)
@@ -652,6 +663,57 @@ impl Translator {
         }
         out.clear();
         out.extend_from_slice(&c.entries[c.span(expansion)]);
+    }
+
+    /// [`numbered_classes`](Self::numbered_classes) by a walk over the paths from `expansion`
+    /// to its cuts, high edge first, each path's letters a cube, when the paths are few more
+    /// than the cuts (the diagram above the cuts is close to a tree, as a conjunction of
+    /// independent obligations makes it). Then nothing is kept for the nodes on the way, and
+    /// no node is made for a class that is a cube. Gives up, returning false, past twice as
+    /// many paths as cuts (where shared nodes make the paths many, the lists of [`Classes`]
+    /// cost less).
+    fn classes_by_paths(&mut self, expansion: u32, out: &mut Vec<(u32, Label)>) -> bool {
+        let n = self.atoms as u32;
+        let c = &mut self.classes;
+        out.clear();
+        c.stamp += 2;
+        let stamp = c.stamp;
+        let mut stack = std::mem::take(&mut c.paths);
+        stack.push((expansion, 0, 0));
+        let mut paths = 0usize;
+        while let Some((p, care, value)) = stack.pop() {
+            let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
+            if var < n {
+                let bit = 1u64 << var;
+                stack.push((low, care | bit, value));
+                stack.push((high, care | bit, value | bit));
+                continue;
+            }
+            paths += 1;
+            if paths > 2 * out.len() + 16 {
+                stack.clear();
+                c.paths = stack;
+                out.clear();
+                return false;
+            }
+            if c.listed.get(p).is_none() {
+                c.number(p);
+            }
+            let cut = c.entries[c.span(p).start].0;
+            let class = Label::cube(care, value);
+            match c.at[cut as usize] {
+                (s, k) if s == stamp => {
+                    let k = k as usize;
+                    out[k].1 = self.bdd.or_label(out[k].1, class);
+                }
+                _ => {
+                    c.at[cut as usize] = (stamp, out.len() as u32);
+                    out.push((cut, class));
+                }
+            }
+        }
+        c.paths = stack;
+        true
     }
 
     /// `exists` dropped where another obligation stands beside it: writing the state as
@@ -693,15 +755,15 @@ impl Classes {
                 slot.0 = taken;
                 slot.1
             } else {
-                FALSE
+                Label::FALSE
             };
-            let class = bdd.mk(var, from_low, class);
+            let class = bdd.mk_label(var, from_low, class);
             self.entries.push((cut, class));
         }
         for k in low {
             let (cut, class) = self.entries[k];
             if self.slot[cut as usize].0 == written {
-                let class = bdd.mk(var, class, FALSE);
+                let class = bdd.mk_label(var, class, Label::FALSE);
                 self.entries.push((cut, class));
             }
         }
@@ -712,9 +774,10 @@ impl Classes {
     fn number(&mut self, p: u32) {
         let number = self.cuts.len() as u32;
         self.cuts.push(p);
-        self.slot.push((0, FALSE));
+        self.slot.push((0, Label::FALSE));
+        self.at.push((0, 0));
         let start = self.entries.len() as u32;
-        self.entries.push((number, TRUE));
+        self.entries.push((number, Label::TRUE));
         self.close(p, start);
     }
 
