@@ -167,8 +167,13 @@ impl Dfa {
         self.minimize_symbolic().into_dfa()
     }
 
-    /// [`minimize`](Self::minimize), with the result's edge letters as diagrams of one manager.
+    /// [`minimize`](Self::minimize), with the result's edge letters as labels of one manager.
     pub(crate) fn minimize_symbolic(&self) -> Symbolic {
+        self.to_symbolic().minimize()
+    }
+
+    /// The same automaton with its edge letters as labels of a manager of its own.
+    pub(crate) fn to_symbolic(&self) -> Symbolic {
         let mut bdd = Manager::new();
         let out = self
             .out
@@ -183,7 +188,7 @@ impl Dfa {
                     .collect()
             })
             .collect();
-        Symbolic { atoms: self.atoms, bdd, out, accepting: self.accepting.clone() }.minimize()
+        Symbolic { atoms: self.atoms, bdd, out, accepting: self.accepting.clone() }
     }
 
     /// Whether some two reachable states accept the same language (a minimal DFA has none).
@@ -467,6 +472,11 @@ impl Symbolic {
         self.accepting.len()
     }
 
+    /// The number of edges.
+    pub(crate) fn edge_count(&self) -> usize {
+        self.out.iter().map(Vec::len).sum()
+    }
+
     fn minimize_from(mut self, start: u32) -> Symbolic {
         const NONE: u32 = u32::MAX;
         let reachable = reachable_from(&self.out, start);
@@ -490,6 +500,7 @@ impl Symbolic {
         let mut slot = vec![(NONE, 0usize); self.accepting.len()];
         let mut by_block: Vec<(u32, Label)> = Vec::new();
         let mut keyed: Vec<(u64, u32)> = Vec::new();
+        let mut order: Vec<u64> = Vec::new();
         let mut i = 0;
         while i < representative.len() {
             let s = representative[i];
@@ -518,10 +529,18 @@ impl Symbolic {
                 representative.push(member[b as usize]);
             }
             // (in the state's own list, which is no longer read: no new memory to touch)
+            // (sorted as words, target above index: cheaper than moving the edges about)
+            order.clear();
+            order.extend(
+                by_block
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(b, _))| u64::from(number[b as usize]) << 32 | k as u64),
+            );
+            order.sort_unstable();
             let mut edges = std::mem::take(&mut self.out[s as usize]);
             edges.clear();
-            edges.extend(by_block.iter().map(|&(b, l)| (number[b as usize], l)));
-            edges.sort_unstable_by_key(|&(t, _)| t);
+            edges.extend(order.iter().map(|&k| ((k >> 32) as u32, by_block[k as u32 as usize].1)));
             out.push(edges);
             i += 1;
         }

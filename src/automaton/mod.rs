@@ -36,6 +36,10 @@ pub const DEFAULT_MAX_STATES: usize = 100_000;
 /// sets are symbolic, so nothing else grows with the number of atoms.
 pub const MAX_ATOMS: usize = 64;
 
+/// Edge lists of this many bytes or more are written to in a second thread while the automaton
+/// is minimised (see [`Automaton::minimal`]).
+const PREFAULT_BYTES: usize = 64 << 20;
+
 /// An edge of an [`Automaton`]: all letters that lead from `from` to `to`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Edge {
@@ -103,12 +107,36 @@ impl Eq for Automaton {}
 impl Automaton {
     /// The automaton of a DFA, minimised and canonically numbered first.
     pub fn new(dfa: &Dfa) -> Automaton {
-        Automaton::of_minimal(dfa.minimize_symbolic())
+        Automaton::minimal(dfa.to_symbolic())
     }
 
-    fn of_minimal(minimal: dfa::Symbolic) -> Automaton {
+    /// The automaton of `dfa` minimised. For a large one, a second thread touches the pages
+    /// of the edge list while the first minimises: writing a fresh page costs about as much
+    /// as minimising its edges, and this way the two overlap.
+    fn minimal(dfa: dfa::Symbolic) -> Automaton {
+        let bound = dfa.edge_count();
+        let mut edges: Vec<Edge> = Vec::with_capacity(bound);
+        let minimal = if bound * std::mem::size_of::<Edge>() < PREFAULT_BYTES {
+            dfa.minimize()
+        } else {
+            std::thread::scope(|scope| {
+                let spare = edges.spare_capacity_mut();
+                scope.spawn(move || {
+                    let per_page = 4096 / std::mem::size_of::<Edge>();
+                    for page in spare.chunks_mut(per_page) {
+                        page[0] = std::mem::MaybeUninit::zeroed();
+                    }
+                });
+                dfa.minimize()
+            })
+        };
+        Automaton::of_minimal(minimal, edges)
+    }
+
+    /// The automaton of a minimal DFA, its edges written into `edges` (empty).
+    fn of_minimal(minimal: dfa::Symbolic, mut edges: Vec<Edge>) -> Automaton {
         let dfa::Symbolic { atoms, bdd, out, accepting } = minimal;
-        let mut edges = Vec::with_capacity(out.iter().map(Vec::len).sum());
+        edges.reserve(out.iter().map(Vec::len).sum());
         let mut guards = Guards::with_manager(atoms, bdd);
         for (s, state_edges) in out.iter().enumerate() {
             for &(to, label) in state_edges {
@@ -363,7 +391,7 @@ pub fn compile_task(spec: &Spec, task: TaskId, max_states: usize) -> Result<Task
     check_atoms(spec, task, atoms.len())?;
     let dfa =
         translate::translate_symbolic(&spec.task(task).formula, &atoms, &Limits::new(max_states))?;
-    Ok(TaskAutomaton { atoms, automaton: Automaton::of_minimal(dfa.minimize()) })
+    Ok(TaskAutomaton { atoms, automaton: Automaton::minimal(dfa) })
 }
 
 /// How a [`product`] accepts.

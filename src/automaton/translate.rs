@@ -185,6 +185,8 @@ struct Classes {
     entries: Vec<(u32, Label)>,
     /// The cuts by number.
     cuts: Vec<u32>,
+    /// Each cut's number, by node (`u32::MAX` for the nodes that are not numbered cuts).
+    cut_of: Vec<u32>,
     /// Per cut number, the merge that last wrote it (see `merge`) and the class it wrote.
     slot: Vec<(u32, Label)>,
     /// Counts the merges, two a merge.
@@ -654,7 +656,7 @@ impl Translator {
                     continue;
                 }
                 if self.bdd.var(p) >= n {
-                    c.number(p);
+                    let _ = c.number(p);
                 } else {
                     c.merge(&mut self.bdd, p);
                 }
@@ -696,10 +698,10 @@ impl Translator {
                 out.clear();
                 return false;
             }
-            if c.listed.get(p).is_none() {
-                c.number(p);
-            }
-            let cut = c.entries[c.span(p).start].0;
+            let cut = match c.cut_of.get(p as usize) {
+                Some(&cut) if cut != u32::MAX => cut,
+                _ => c.number(p),
+            };
             let class = Label::cube(care, value);
             match c.at[cut as usize] {
                 (s, k) if s == stamp => {
@@ -770,15 +772,20 @@ impl Classes {
         self.close(p, start);
     }
 
-    /// Lists cut `p`: its one class, of every letter, leads to itself.
-    fn number(&mut self, p: u32) {
+    /// Lists cut `p`, and gives its number: its one class, of every letter, leads to itself.
+    fn number(&mut self, p: u32) -> u32 {
         let number = self.cuts.len() as u32;
+        if self.cut_of.len() <= p as usize {
+            self.cut_of.resize(p as usize + 1, u32::MAX);
+        }
+        self.cut_of[p as usize] = number;
         self.cuts.push(p);
         self.slot.push((0, Label::FALSE));
         self.at.push((0, 0));
         let start = self.entries.len() as u32;
         self.entries.push((number, Label::TRUE));
         self.close(p, start);
+        number
     }
 
     /// Makes the entries from `start` on the list of `p`.
