@@ -485,12 +485,16 @@ impl Symbolic {
         // a member of each block, and each block's number once numbered; blocks are numbered
         // breadth-first from the initial state's
         let mut member = vec![NONE; self.accepting.len()];
+        let mut blocks = 0;
         for &s in &reachable {
             let b = block_of[s as usize] as usize;
             if member[b] == NONE {
                 member[b] = s;
+                blocks += 1;
             }
         }
+        // when every block is one state, no two edges of a state go into one block
+        let singletons = blocks == reachable.len();
         let mut number = vec![NONE; self.accepting.len()];
         let mut representative = Vec::with_capacity(reachable.len());
         representative.push(start);
@@ -506,13 +510,18 @@ impl Symbolic {
             let s = representative[i];
             // the edges into each block joined: (block, label)
             by_block.clear();
-            for &(t, l) in &self.out[s as usize] {
-                let b = block_of[t as usize];
-                match slot[b as usize] {
-                    (from, j) if from == s => by_block[j].1 = bdd.or_label(by_block[j].1, l),
-                    _ => {
-                        slot[b as usize] = (s, by_block.len());
-                        by_block.push((b, l));
+            let edges = self.out[s as usize].iter();
+            if singletons {
+                by_block.extend(edges.map(|&(t, l)| (block_of[t as usize], l)));
+            } else {
+                for &(t, l) in edges {
+                    let b = block_of[t as usize];
+                    match slot[b as usize] {
+                        (from, j) if from == s => by_block[j].1 = bdd.or_label(by_block[j].1, l),
+                        _ => {
+                            slot[b as usize] = (s, by_block.len());
+                            by_block.push((b, l));
+                        }
                     }
                 }
             }
@@ -573,25 +582,9 @@ impl Symbolic {
             blocks.push(members);
         }
         // each state's incoming edges as (source, index among its edges), as one flat list
-        let mut start = vec![0u32; n + 1];
-        for &s in reachable {
-            for (t, _) in &self.out[s as usize] {
-                start[*t as usize + 1] += 1;
-            }
-        }
-        for k in 1..=n {
-            start[k] += start[k - 1];
-        }
-        let mut fill = start.clone();
-        let mut incoming = vec![(0u32, 0u32); start[n] as usize];
-        for &s in reachable {
-            for (k, &(t, _)) in self.out[s as usize].iter().enumerate() {
-                incoming[fill[t as usize] as usize] = (s, k as u32);
-                fill[t as usize] += 1;
-            }
-        }
-        let incoming_of =
-            |t: u32| &incoming[start[t as usize] as usize..start[t as usize + 1] as usize];
+        // (`start`, `incoming`); made after the first round, which finds its predecessors by
+        // one pass over the edges instead, and often leaves every block one state
+        let (mut start, mut incoming): (Vec<u32>, Vec<(u32, u32)>) = (Vec::new(), Vec::new());
         // The automaton is complete, so the letters from any state into all states are every
         // letter, and splitting by one of the two first blocks splits by the other too: only
         // the smaller goes into the work list (and later, all pieces of a split block but
@@ -617,15 +610,31 @@ impl Symbolic {
             }
             in_work[splitter as usize] = false;
             predecessors.clear();
-            for &t in &blocks[splitter as usize] {
-                for &(s, k) in incoming_of(t) {
-                    let l = self.out[s as usize][k as usize].1;
-                    let entry = &mut into[s as usize];
-                    if entry.0 == round {
-                        entry.1 = bdd.or_label(entry.1, l);
-                    } else {
-                        *entry = (round, l);
-                        predecessors.push(s);
+            let mut meet = |s: u32, l: Label| {
+                let entry = &mut into[s as usize];
+                if entry.0 == round {
+                    entry.1 = bdd.or_label(entry.1, l);
+                } else {
+                    *entry = (round, l);
+                    predecessors.push(s);
+                }
+            };
+            if round == 0 {
+                for &s in reachable {
+                    for &(t, l) in &self.out[s as usize] {
+                        if block_of[t as usize] == splitter {
+                            meet(s, l);
+                        }
+                    }
+                }
+            } else {
+                if start.is_empty() {
+                    (start, incoming) = incoming_edges(&self.out, reachable);
+                }
+                for &t in &blocks[splitter as usize] {
+                    let (from, to) = (start[t as usize] as usize, start[t as usize + 1] as usize);
+                    for &(s, k) in &incoming[from..to] {
+                        meet(s, self.out[s as usize][k as usize].1);
                     }
                 }
             }
@@ -698,6 +707,30 @@ impl Symbolic {
         }
         block_of
     }
+}
+
+/// The edges into each state of `out`'s, from the `reachable` states, as (source, index among
+/// its edges): those into state t are `incoming[start[t]..start[t + 1]]`.
+fn incoming_edges<L>(out: &[Vec<(u32, L)>], reachable: &[u32]) -> (Vec<u32>, Vec<(u32, u32)>) {
+    let n = out.len();
+    let mut start = vec![0u32; n + 1];
+    for &s in reachable {
+        for (t, _) in &out[s as usize] {
+            start[*t as usize + 1] += 1;
+        }
+    }
+    for k in 1..=n {
+        start[k] += start[k - 1];
+    }
+    let mut fill = start.clone();
+    let mut incoming = vec![(0u32, 0u32); start[n] as usize];
+    for &s in reachable {
+        for (k, &(t, _)) in out[s as usize].iter().enumerate() {
+            incoming[fill[t as usize] as usize] = (s, k as u32);
+            fill[t as usize] += 1;
+        }
+    }
+    (start, incoming)
 }
 
 /// The states reachable from `start` along `out`'s edges (target, label), breadth-first.
