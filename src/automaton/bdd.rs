@@ -28,13 +28,13 @@ enum Op {
     Restrict,
 }
 
-/// A set of letters of a manager: the cube (`care`, `value`) when the set is one (`TRUE` is the
-/// cube without literals), else a diagram, never a cube, of the manager at hand.
+/// A set of letters of a manager: the cube (`care`, `value`), or a diagram of the manager at
+/// hand.
 ///
-/// A set that is a cube is never kept as a diagram, so two labels are the same set exactly when
-/// they are equal, as diagrams of one manager are. Letter classes are cubes more often than not,
-/// and a cube costs no node of the manager: building it, its smallest letter and its guard are
-/// bit operations.
+/// Letter classes are cubes more often than not, and a cube costs no node of the manager:
+/// building it, its smallest letter and its guard are bit operations. A diagram may itself be
+/// a cube until [`Manager::canonical`] makes it one; canonical labels are the same set exactly
+/// when they are equal, as diagrams of one manager are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(crate) struct Label {
     care: u64,
@@ -45,8 +45,11 @@ pub(crate) struct Label {
 impl Label {
     /// The empty set.
     pub(crate) const FALSE: Label = Label { care: 0, value: FALSE as u64 + 1 };
-    /// Every letter.
-    pub(crate) const TRUE: Label = Label { care: 0, value: 0 };
+
+    /// Diagram `f`, as it is (see [`Manager::canonical`]).
+    pub(crate) fn diagram_of(f: u32) -> Label {
+        Label { care: 0, value: u64::from(f) + 1 }
+    }
 
     /// The cube `(care, value)` (bits of `value` outside `care` are ignored).
     pub(crate) fn cube(care: u64, value: u64) -> Label {
@@ -412,11 +415,19 @@ impl Manager {
         f
     }
 
-    /// The label of diagram `f`.
+    /// The label of diagram `f`, a cube if `f` is one.
     pub(crate) fn label(&self, f: u32) -> Label {
         match self.as_cube(f) {
             Some((care, value)) => Label::cube(care, value),
-            None => Label { care: 0, value: u64::from(f) + 1 },
+            None => Label::diagram_of(f),
+        }
+    }
+
+    /// `l` made canonical: a cube if it is one.
+    pub(crate) fn canonical(&self, l: Label) -> Label {
+        match l.diagram() {
+            Some(f) => self.label(f),
+            None => l,
         }
     }
 
@@ -428,24 +439,7 @@ impl Manager {
         }
     }
 
-    /// The label `var ? high : low` (both below `var`).
-    pub(crate) fn mk_label(&mut self, var: u32, low: Label, high: Label) -> Label {
-        let bit = 1u64 << var;
-        if low == high {
-            low
-        } else if low == Label::FALSE && high.as_cube().is_some() {
-            Label::cube(high.care | bit, high.value | bit)
-        } else if high == Label::FALSE && low.as_cube().is_some() {
-            Label::cube(low.care | bit, low.value)
-        } else {
-            // two different non-empty children, or a child that is not a cube: not a cube
-            let (low, high) = (self.diagram(low), self.diagram(high));
-            let f = self.mk(var, low, high);
-            Label { care: 0, value: u64::from(f) + 1 }
-        }
-    }
-
-    /// The union of two labels.
+    /// The union of two labels (canonical if both are cubes).
     pub(crate) fn or_label(&mut self, a: Label, b: Label) -> Label {
         if let (Some((ca, va)), Some((cb, vb))) = (a.as_cube(), b.as_cube()) {
             if ca & !cb == 0 && (va ^ vb) & ca == 0 {
@@ -460,8 +454,7 @@ impl Manager {
             }
         }
         let (f, g) = (self.diagram(a), self.diagram(b));
-        let r = self.or(f, g);
-        self.label(r)
+        Label::diagram_of(self.or(f, g))
     }
 
     /// The smallest letter of `l`, read as a number, or `None` if `l` is empty.
@@ -659,7 +652,7 @@ mod tests {
     }
 
     /// The labels' operations agree with the diagrams', and a set is a cube label exactly when
-    /// it is a cube, over every pair of sets of 3 variables that two cubes or a diagram make.
+    /// it is a cube, over every pair of sets of 3 variables among the cubes and a few others.
     #[test]
     fn labels_agree_with_diagrams_and_are_canonical() {
         let mut m = Manager::new();
@@ -692,12 +685,13 @@ mod tests {
             for &g in &sets {
                 let k = m.label(g);
                 let or = m.or(f, g);
-                assert_eq!(m.or_label(l, k), m.label(or));
-                let (low, high) = (m.restrict(f, &[(0, false)]), m.restrict(g, &[(0, true)]));
-                let (low_l, high_l) = (m.label(low), m.label(high));
-                let node = m.mk(0, low, high);
-                assert_eq!(m.mk_label(0, low_l, high_l), m.label(node));
+                let union = m.or_label(l, k);
+                assert_eq!(m.canonical(union), m.label(or));
+                let (raw_f, raw_g) = (Label::diagram_of(f), Label::diagram_of(g));
+                let union = m.or_label(raw_f, raw_g);
+                assert_eq!(m.canonical(union), m.label(or));
                 assert_eq!(m.min_letter_of(l), m.min_letter(f));
+                assert_eq!(m.min_letter_of(raw_f), m.min_letter(f));
             }
         }
     }

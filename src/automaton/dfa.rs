@@ -4,7 +4,7 @@
 //! Every edge carries a [`Letters`] diagram, so no operation here enumerates the 2^atoms
 //! letters: the cost follows the states and edges. The translation's DFA comes as a
 //! [`Symbolic`] one instead, its edges [`Label`]s of the translator's own manager (a cube as
-//! two words, any other set as a diagram), and is minimised on those; the minimal DFA's guards
+//! two words, or a diagram), and is minimised on those; the minimal DFA's guards
 //! are computed on them too, so a compiled automaton's letter sets are never copied out edge
 //! by edge, and an edge whose letters are a cube costs no node at all.
 
@@ -183,7 +183,7 @@ impl Dfa {
                     .iter()
                     .map(|(t, l)| {
                         let f = l.to_manager(&mut bdd);
-                        (*t, bdd.label(f))
+                        (*t, Label::diagram_of(f))
                     })
                     .collect()
             })
@@ -641,8 +641,11 @@ impl Symbolic {
             round += 1;
             // the predecessors by block, then by their letters, then in order
             triples.clear();
+            // (letters compared as canonical labels, equal exactly when the sets are)
             triples.extend(
-                predecessors.iter().map(|&s| (block_of[s as usize], into[s as usize].1, s)),
+                predecessors
+                    .iter()
+                    .map(|&s| (block_of[s as usize], bdd.canonical(into[s as usize].1), s)),
             );
             triples.sort_unstable();
             let mut first = 0;

@@ -182,20 +182,19 @@ struct Classes {
     /// The lists' ranges in `entries`.
     spans: Vec<(u32, u32)>,
     /// (cut number, class) pairs of all lists.
-    entries: Vec<(u32, Label)>,
+    entries: Vec<(u32, u32)>,
     /// The cuts by number.
     cuts: Vec<u32>,
     /// Each cut's number, by node (`u32::MAX` for the nodes that are not numbered cuts).
     cut_of: Vec<u32>,
     /// Per cut number, the merge that last wrote it (see `merge`) and the class it wrote.
-    slot: Vec<(u32, Label)>,
+    slot: Vec<(u32, u32)>,
     /// Counts the merges, two a merge.
     stamp: u32,
     /// The nodes of the expansion at hand, children first.
     order: Vec<u32>,
-    /// Per cut number, the walk over paths that last met it (by its `stamp`) and where its
-    /// class is in that walk's list.
-    at: Vec<(u32, u32)>,
+    /// Per cut number, the walk over paths that last met it (by its `stamp`).
+    met: Vec<u32>,
     /// The stack of the walk over paths: (node, the path's letters as a cube).
     paths: Vec<(u32, u64, u64)>,
 }
@@ -664,16 +663,17 @@ impl Translator {
             c.order = order;
         }
         out.clear();
-        out.extend_from_slice(&c.entries[c.span(expansion)]);
+        out.extend(
+            c.entries[c.span(expansion)].iter().map(|&(cut, f)| (cut, Label::diagram_of(f))),
+        );
     }
 
     /// [`numbered_classes`](Self::numbered_classes) by a walk over the paths from `expansion`
-    /// to its cuts, high edge first, each path's letters a cube, when the paths are few more
-    /// than the cuts (the diagram above the cuts is close to a tree, as a conjunction of
-    /// independent obligations makes it). Then nothing is kept for the nodes on the way, and
-    /// no node is made for a class that is a cube. Gives up, returning false, past twice as
-    /// many paths as cuts (where shared nodes make the paths many, the lists of [`Classes`]
-    /// cost less).
+    /// to its cuts, high edge first, each path's letters a cube, when no two paths meet the
+    /// same cut (the diagram above the cuts is a tree, as a conjunction of independent
+    /// obligations makes it). Then nothing is kept for the nodes on the way, and no node is
+    /// made for a class. Gives up, returning false, at the first cut met twice (where paths
+    /// join, the lists of [`Classes`] share the work).
     fn classes_by_paths(&mut self, expansion: u32, out: &mut Vec<(u32, Label)>) -> bool {
         let n = self.atoms as u32;
         let c = &mut self.classes;
@@ -682,7 +682,6 @@ impl Translator {
         let stamp = c.stamp;
         let mut stack = std::mem::take(&mut c.paths);
         stack.push((expansion, 0, 0));
-        let mut paths = 0usize;
         while let Some((p, care, value)) = stack.pop() {
             let (var, low, high) = (self.bdd.var(p), self.bdd.low(p), self.bdd.high(p));
             if var < n {
@@ -691,28 +690,18 @@ impl Translator {
                 stack.push((high, care | bit, value | bit));
                 continue;
             }
-            paths += 1;
-            if paths > 2 * out.len() + 16 {
+            let cut = match c.cut_of.get(p as usize) {
+                Some(&cut) if cut != u32::MAX => cut,
+                _ => c.number(p),
+            };
+            if c.met[cut as usize] == stamp {
                 stack.clear();
                 c.paths = stack;
                 out.clear();
                 return false;
             }
-            let cut = match c.cut_of.get(p as usize) {
-                Some(&cut) if cut != u32::MAX => cut,
-                _ => c.number(p),
-            };
-            let class = Label::cube(care, value);
-            match c.at[cut as usize] {
-                (s, k) if s == stamp => {
-                    let k = k as usize;
-                    out[k].1 = self.bdd.or_label(out[k].1, class);
-                }
-                _ => {
-                    c.at[cut as usize] = (stamp, out.len() as u32);
-                    out.push((cut, class));
-                }
-            }
+            c.met[cut as usize] = stamp;
+            out.push((cut, Label::cube(care, value)));
         }
         c.paths = stack;
         true
@@ -757,15 +746,15 @@ impl Classes {
                 slot.0 = taken;
                 slot.1
             } else {
-                Label::FALSE
+                FALSE
             };
-            let class = bdd.mk_label(var, from_low, class);
+            let class = bdd.mk(var, from_low, class);
             self.entries.push((cut, class));
         }
         for k in low {
             let (cut, class) = self.entries[k];
             if self.slot[cut as usize].0 == written {
-                let class = bdd.mk_label(var, class, Label::FALSE);
+                let class = bdd.mk(var, class, FALSE);
                 self.entries.push((cut, class));
             }
         }
@@ -780,10 +769,10 @@ impl Classes {
         }
         self.cut_of[p as usize] = number;
         self.cuts.push(p);
-        self.slot.push((0, Label::FALSE));
-        self.at.push((0, 0));
+        self.slot.push((0, FALSE));
+        self.met.push(0);
         let start = self.entries.len() as u32;
-        self.entries.push((number, Label::TRUE));
+        self.entries.push((number, TRUE));
         self.close(p, start);
         number
     }
