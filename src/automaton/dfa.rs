@@ -537,7 +537,6 @@ impl Symbolic {
                 number[b as usize] = representative.len() as u32;
                 representative.push(member[b as usize]);
             }
-            // (in the state's own list, which is no longer read: no new memory to touch)
             // (sorted as words, target above index: cheaper than moving the edges about)
             order.clear();
             order.extend(
@@ -547,6 +546,7 @@ impl Symbolic {
                     .map(|(k, &(b, _))| u64::from(number[b as usize]) << 32 | k as u64),
             );
             order.sort_unstable();
+            // (into the state's own list, which is no longer read: no new memory to touch)
             let mut edges = std::mem::take(&mut self.out[s as usize]);
             edges.clear();
             edges.extend(order.iter().map(|&k| ((k >> 32) as u32, by_block[k as u32 as usize].1)));

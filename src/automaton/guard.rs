@@ -137,6 +137,11 @@ impl Guard {
         self.cubes.iter().fold(Letters::none(atoms), |acc, c| acc.or(&c.letters(atoms)))
     }
 
+    /// The guard of the one cube (`care`, `value`).
+    fn of_cube(care: u64, value: u64) -> Guard {
+        Guard { cubes: smallvec![Cube::new(care, value)] }
+    }
+
     /// The guard's letters, as a diagram of `bdd` (variable i atom i).
     pub(crate) fn diagram(&self, bdd: &mut Manager) -> u32 {
         self.cubes.iter().fold(FALSE, |f, c| {
@@ -284,7 +289,7 @@ impl Guards {
             return Guard { cubes: SmallVec::new() };
         }
         match self.bdd.as_cube(f) {
-            Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
+            Some((care, value)) => Guard::of_cube(care, value),
             None => self.general(f),
         }
     }
@@ -292,7 +297,7 @@ impl Guards {
     /// The guard of label `l` of the manager given to [`with_manager`](Self::with_manager).
     pub(crate) fn guard_of_label(&mut self, l: Label) -> Guard {
         match l.as_cube() {
-            Some((care, value)) => Guard { cubes: smallvec![Cube::new(care, value)] },
+            Some((care, value)) => Guard::of_cube(care, value),
             None => {
                 let f = self.bdd.diagram(l);
                 self.guard_of(f)

@@ -133,10 +133,10 @@ impl Automaton {
         Automaton::of_minimal(minimal, edges)
     }
 
-    /// The automaton of a minimal DFA, its edges written into `edges` (empty).
+    /// The automaton of a minimal DFA, its edges pushed onto `edges` (empty, with room for
+    /// them).
     fn of_minimal(minimal: dfa::Symbolic, mut edges: Vec<Edge>) -> Automaton {
         let dfa::Symbolic { atoms, bdd, out, accepting } = minimal;
-        edges.reserve(out.iter().map(Vec::len).sum());
         let mut guards = Guards::with_manager(atoms, bdd);
         for (s, state_edges) in out.iter().enumerate() {
             for &(to, label) in state_edges {
@@ -267,6 +267,7 @@ impl Automaton {
         unreachable!("the guards leaving a state cover every letter")
     }
 
+    /// The table of [`step`](Self::step), from the guards.
     fn stepping(&self) -> Stepping {
         let n = self.len();
         let mut first_cube = vec![0u32; n + 1];

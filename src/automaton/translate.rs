@@ -60,7 +60,7 @@ pub fn translate(formula: &Formula, atoms: &[Atom], limits: &Limits) -> Result<D
     Ok(translate_symbolic(formula, atoms, limits)?.into_dfa())
 }
 
-/// [`translate`], with the edges' letters left as diagrams of the translator's manager.
+/// [`translate`], with the edges' letters left as labels of the translator's manager.
 pub(crate) fn translate_symbolic(
     formula: &Formula,
     atoms: &[Atom],
