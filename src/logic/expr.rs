@@ -198,6 +198,16 @@ impl Expr {
     }
 }
 
+/// The verdict and robustness of `a op b`: `b - a` for `<` and `<=`, `a - b` for `>` and `>=`.
+pub fn verdict(op: CmpOp, a: f64, b: f64) -> (bool, f64) {
+    match op {
+        CmpOp::Lt => (a < b, b - a),
+        CmpOp::Le => (a <= b, b - a),
+        CmpOp::Gt => (a > b, a - b),
+        CmpOp::Ge => (a >= b, a - b),
+    }
+}
+
 /// A predicate: one comparison of two expressions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Predicate {
@@ -215,13 +225,7 @@ impl Predicate {
     /// Boolean verdict and (unbounded) robustness in a state: `e2 - e1` for `<` and `<=`,
     /// `e1 - e2` for `>` and `>=`.
     pub fn eval(&self, var: &impl Fn(VarId) -> f64) -> (bool, f64) {
-        let (a, b) = (self.lhs.eval(var), self.rhs.eval(var));
-        match self.op {
-            CmpOp::Lt => (a < b, b - a),
-            CmpOp::Le => (a <= b, b - a),
-            CmpOp::Gt => (a > b, a - b),
-            CmpOp::Ge => (a >= b, a - b),
-        }
+        verdict(self.op, self.lhs.eval(var), self.rhs.eval(var))
     }
 
     /// The comparison as text, `abs(x - 1) + abs(y - 1) < 1.5`.

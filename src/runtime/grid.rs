@@ -15,6 +15,8 @@ pub const ACTIONS: usize = 5;
 pub struct Grid {
     size: i64,
     names: Vec<String>,
+    cell: (i64, i64),
+    /// The cell as the observation.
     obs: [f64; 2],
     starts: Vec<(i64, i64)>,
 }
@@ -30,7 +32,7 @@ impl Grid {
             .filter(|&(x, y)| is_start(x as f64, y as f64))
             .collect();
         assert!(!starts.is_empty(), "some cell must be a start");
-        Grid { size, names: vec!["x".into(), "y".into()], obs: [0.0, 0.0], starts }
+        Grid { size, names: vec!["x".into(), "y".into()], cell: (0, 0), obs: [0.0, 0.0], starts }
     }
 
     /// The side of the grid.
@@ -45,23 +47,22 @@ impl Grid {
 
     /// The current cell.
     pub fn cell(&self) -> (i64, i64) {
-        (self.obs[0] as i64, self.obs[1] as i64)
+        self.cell
     }
 
     /// Puts the agent in a cell.
     pub fn set_cell(&mut self, x: i64, y: i64) {
+        self.cell = (x, y);
         self.obs = [x as f64, y as f64];
     }
 
     /// Where `action` leads from `(x, y)`.
     pub fn next_cell(&self, (x, y): (i64, i64), action: usize) -> (i64, i64) {
-        let (nx, ny) = match action {
-            1 => (x - 1, y),
-            2 => (x + 1, y),
-            3 => (x, y + 1),
-            4 => (x, y - 1),
-            _ => (x, y),
-        };
+        // a table, not a match: actions are random, and a mispredicted branch costs more
+        // than the rest of the step
+        const MOVES: [(i64, i64); ACTIONS] = [(0, 0), (-1, 0), (1, 0), (0, 1), (0, -1)];
+        let (dx, dy) = MOVES.get(action).copied().unwrap_or((0, 0));
+        let (nx, ny) = (x + dx, y + dy);
         if (0..self.size).contains(&nx) && (0..self.size).contains(&ny) {
             (nx, ny)
         } else {

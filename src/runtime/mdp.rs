@@ -60,7 +60,9 @@ use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
 
+use super::automata::Automata;
 use super::env::{Env, StepEnd};
+use super::program::Program;
 use crate::artifact::Artifact;
 use crate::automaton::{task_order, Component, Guard, Letters, Successors, TaskAutomaton, Wire};
 use crate::error::{Error, ErrorKind, Result};
@@ -72,8 +74,8 @@ const MAX_DENSE_TABLE: u64 = 1 << 16;
 /// The most predicate values remembered for an environment with finitely many states.
 const MAX_CACHED_VALUES: usize = 1 << 22;
 
-/// A predicate's verdict and robustness in a state.
-type PredicateValue = (bool, f64);
+/// A row of [`Values`] not yet filled.
+const NO_ROW: u32 = u32::MAX;
 
 /// Which reward the MDP pays.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -150,11 +152,87 @@ pub struct Transition {
 /// A predicate literal: the predicate, and whether it is positive.
 pub type Literal = (PredId, bool);
 
-/// The dense guard of a hierarchical state: D^{q_C} over `preds` (bit i is `preds[i]`).
+/// A guard over predicates as ρ reads it: its cubes, each a run of literals, a literal
+/// being its index in a [signed row](Values::rho) (2p for predicate p, 2p + 1 for its
+/// negation).
 #[derive(Clone, Debug)]
 struct DenseGuard {
-    preds: Vec<PredId>,
-    guard: Guard,
+    /// Where each cube's literals end in `literals`.
+    ends: Vec<u32>,
+    literals: Vec<u32>,
+}
+
+/// No literal (a `true` cube's).
+const NO_LITERAL: u32 = u32::MAX;
+
+impl DenseGuard {
+    /// `guard` over atoms, atom i being predicate `pred(i)`.
+    fn new(guard: &Guard, pred: impl Fn(usize) -> PredId) -> DenseGuard {
+        let mut literals = Vec::new();
+        let ends = guard
+            .cubes()
+            .iter()
+            .map(|cube| {
+                literals.extend(
+                    cube.literals().map(|(bit, positive)| pred(bit).0 * 2 + u32::from(!positive)),
+                );
+                literals.len() as u32
+            })
+            .collect();
+        DenseGuard { ends, literals }
+    }
+
+    /// The robustness of the guard, the max over its cubes of the min over their literals
+    /// (`true` is ρ_max, `false` is −ρ_max), and the literal that attains it, the first of
+    /// equals; `None` when no literal does. `signed` is a signed row of ρ.
+    #[inline(always)]
+    fn rho(&self, signed: &[f64], rho_max: f64) -> (f64, Option<Literal>) {
+        let Some((&first, rest)) = self.ends.split_first() else {
+            return (-rho_max, None);
+        };
+        let min_of = |literals: &[u32]| {
+            literals.iter().fold((rho_max, NO_LITERAL), |(min, at), &l| {
+                let r = signed[l as usize];
+                if r < min {
+                    (r, l)
+                } else {
+                    (min, at)
+                }
+            })
+        };
+        let mut best = min_of(&self.literals[..first as usize]);
+        let mut start = first as usize;
+        for &end in rest {
+            let min = min_of(&self.literals[start..end as usize]);
+            if min.0 > best.0 {
+                best = min;
+            }
+            start = end as usize;
+        }
+        let literal = (best.1 != NO_LITERAL).then_some((PredId(best.1 / 2), best.1 % 2 == 0));
+        (best.0, literal)
+    }
+}
+
+/// The predicates' values as a step reads them, in rows: each predicate's robustness
+/// (saturated) and each automaton's letter over its predicate atoms. An environment with
+/// finitely many states has a row per state met, filled at its first visit; any other has
+/// one row, filled at every step.
+#[derive(Clone, Debug)]
+struct Values {
+    program: Program,
+    /// By environment state, its row (`NO_ROW` before its first visit); empty when the
+    /// environment's states are not counted or too many.
+    row_of: Vec<u32>,
+    /// Rows of ρ, signed: 2p is predicate p's, 2p + 1 its negation's (so a literal is an
+    /// index); and rows of letters by automaton.
+    rho: Vec<f64>,
+    letters: Vec<u64>,
+    /// The current row.
+    row: usize,
+    /// Scratch for the verdicts and the robustness the program gives.
+    holds: Vec<bool>,
+    raw: Vec<f64>,
 }
 
 /// The dense guards D^{q_C} by automaton-state tuple, each computed the first time a tuple is
@@ -187,20 +265,20 @@ pub struct Mdp<E: Env> {
     order: Vec<usize>,
     /// Where each task id sits in `order`.
     position: Vec<usize>,
+    /// The automata of `order`, as a step reads them.
+    automata: Automata,
     states: Vec<u32>,
     previous: Vec<u32>,
-    holds: Vec<bool>,
-    rho: Vec<f64>,
+    /// By position, whether that automaton accepts in its state.
+    accepts: Vec<bool>,
+    values: Values,
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
-    progress: Vec<Guard>,
+    progress: Vec<DenseGuard>,
     /// D^{q_C} by the tuple's mixed-radix index, shared with the clones.
     dense: Arc<DenseGuards>,
     /// The guards of `dense.map` this MDP has used (no lock on the step path).
     dense_seen: FxHashMap<u64, Arc<DenseGuard>>,
-    /// Predicate values (holds, ρ) by state, for environments with finitely many states
-    /// (empty for the others, and where the table would be too large).
-    cache: Vec<Option<Box<[PredicateValue]>>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
     potential: f64,
@@ -259,14 +337,23 @@ impl<E: Env> Mdp<E> {
             )));
         };
         let n = order.len();
-        let cache = match env.state_count() {
-            Some(c)
-                if c.checked_mul(artifact.preds.len()).is_some_and(|v| v <= MAX_CACHED_VALUES) =>
-            {
-                vec![None; c]
+        let preds = artifact.preds.len();
+        let row_of = match env.state_count() {
+            Some(c) if c.checked_mul(preds).is_some_and(|v| v <= MAX_CACHED_VALUES) => {
+                vec![NO_ROW; c]
             }
             _ => Vec::new(),
         };
+        let values = Values {
+            program: Program::new(&artifact.preds, &var_obs),
+            rho: if row_of.is_empty() { vec![0.0; 2 * preds] } else { Vec::new() },
+            letters: if row_of.is_empty() { vec![0; n] } else { Vec::new() },
+            row_of,
+            row: 0,
+            holds: vec![false; preds],
+            raw: vec![0.0; preds],
+        };
+        let automata = Automata::new(&tasks, &order, &position);
         let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
         let lowest_reward = if hierarchical { settings.w } else { 1.0 } * settings.rho_max;
         let trap_reward = -(lowest_reward * settings.horizon as f64 + 1.0);
@@ -278,16 +365,29 @@ impl<E: Env> Mdp<E> {
                 .sum::<f64>();
         }
         let trap_potential = -(phi_bound + 1.0);
-        let progress = (0..tasks[root].automaton.len() as u32)
-            .map(|q| tasks[root].automaton.progress_guard(q))
-            .collect();
+        let root_task = &tasks[root];
+        let progress = if hierarchical {
+            Vec::new()
+        } else {
+            (0..root_task.automaton.len() as u32)
+                .map(|q| {
+                    DenseGuard::new(&root_task.automaton.progress_guard(q), |bit| {
+                        match root_task.atoms[bit] {
+                            Atom::Pred(p) => p,
+                            Atom::Task(_) => unreachable!("a flat root reads predicates"),
+                        }
+                    })
+                })
+                .collect()
+        };
         Ok(Mdp {
             progress,
             env,
             preds: artifact.preds.clone(),
             var_obs,
-            holds: vec![false; artifact.preds.len()],
-            rho: vec![0.0; artifact.preds.len()],
+            accepts: (0..n).map(|i| automata.is_accepting(i, 0)).collect(),
+            automata,
+            values,
             tasks,
             order,
             position,
@@ -303,7 +403,6 @@ impl<E: Env> Mdp<E> {
                 map: Mutex::default(),
             }),
             dense_seen: FxHashMap::default(),
-            cache,
             radix,
             potential: 0.0,
             distance,
@@ -361,7 +460,7 @@ impl<E: Env> Mdp<E> {
         &self.order
     }
 
-    /// The automaton states before the last step.
+    /// The automaton states before the last step (after a reset, the initial states).
     pub fn previous_automaton_states(&self) -> &[u32] {
         &self.previous
     }
@@ -375,19 +474,22 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
+        for (i, &q) in states.iter().enumerate() {
+            self.accepts[i] = self.automata.is_accepting(i, q);
+        }
         self.update_failed();
         self.potential = self.phi().0;
     }
 
     /// Whether the root accepts.
     pub fn root_accepts(&self) -> bool {
-        self.is_accepting_tuple(&self.states)
+        self.accepts[self.order.len() - 1]
     }
 
     /// Whether the root accepts in the automaton-state tuple `states`.
     pub fn is_accepting_tuple(&self, states: &[u32]) -> bool {
         let last = self.order.len() - 1;
-        self.tasks[self.order[last]].automaton.is_accepting(states[last])
+        self.automata.is_accepting(last, states[last])
     }
 
     /// Whether the root can no longer accept (its trap, or a state from which acceptance
@@ -414,7 +516,7 @@ impl<E: Env> Mdp<E> {
                     let j = self.position[c.index()];
                     if self.failed[j] {
                         known |= 1 << bit;
-                    } else if self.tasks[c.index()].automaton.is_accepting(self.states[j]) {
+                    } else if self.accepts[j] {
                         known |= 1 << bit;
                         value |= 1 << bit;
                     }
@@ -482,47 +584,44 @@ impl<E: Env> Mdp<E> {
         }
     }
 
+    /// Makes the current row of `values` the environment's state's, filling it if need be.
     fn evaluate_predicates(&mut self) {
-        let cached = !self.cache.is_empty();
-        let state = if cached { self.env.state_index() } else { 0 };
-        if cached {
-            if let Some(values) = &self.cache[state] {
-                for (i, &(holds, rho)) in values.iter().enumerate() {
-                    self.holds[i] = holds;
-                    self.rho[i] = rho;
-                }
+        let v = &mut self.values;
+        let (n, preds) = (self.order.len(), self.preds.len());
+        if !v.row_of.is_empty() {
+            let state = self.env.state_index();
+            if v.row_of[state] != NO_ROW {
+                v.row = v.row_of[state] as usize;
                 return;
             }
+            v.row = v.letters.len() / n;
+            v.row_of[state] = v.row as u32;
+            v.rho.resize(v.rho.len() + 2 * preds, 0.0);
+            v.letters.resize(v.letters.len() + n, 0);
         }
-        let obs = self.env.observation();
+        v.program.run(self.env.observation(), &mut v.holds, &mut v.raw);
         let rho_max = self.settings.rho_max;
-        for (i, p) in self.preds.iter().enumerate() {
-            let (holds, rho) = p.eval(&|v| obs[self.var_obs[v.index()]]);
-            self.holds[i] = holds;
-            self.rho[i] = rho.clamp(-rho_max, rho_max);
+        let signed = &mut v.rho[v.row * 2 * preds..(v.row + 1) * 2 * preds];
+        for (pair, &r) in signed.chunks_exact_mut(2).zip(&v.raw) {
+            let r = r.clamp(-rho_max, rho_max);
+            pair[0] = r;
+            pair[1] = -r;
         }
-        if cached {
-            self.cache[state] =
-                Some(self.holds.iter().copied().zip(self.rho.iter().copied()).collect());
-        }
+        self.automata.predicate_letters(&v.holds, &mut v.letters[v.row * n..(v.row + 1) * n]);
     }
 
-    fn move_automata(&mut self) {
-        for i in 0..self.order.len() {
-            let task = &self.tasks[self.order[i]];
-            let mut letter = 0u64;
-            for (bit, atom) in task.atoms.iter().enumerate() {
-                let on = match *atom {
-                    Atom::Pred(p) => self.holds[p.index()],
-                    Atom::Task(c) => {
-                        let j = self.position[c.index()];
-                        self.tasks[c.index()].automaton.is_accepting(self.states[j])
-                    }
-                };
-                letter |= u64::from(on) << bit;
-            }
-            self.states[i] = task.automaton.step(self.states[i], letter);
-        }
+    /// The predicates' robustness in the current state, signed (see [`Values::rho`]).
+    fn rho(&self) -> &[f64] {
+        let width = 2 * self.preds.len();
+        &self.values.rho[self.values.row * width..(self.values.row + 1) * width]
+    }
+
+    /// Moves every automaton on the current state, from `previous` into `states`; returns
+    /// whether any state changed.
+    fn move_automata(&mut self) -> bool {
+        let n = self.order.len();
+        let letters = &self.values.letters[self.values.row * n..(self.values.row + 1) * n];
+        self.automata.step(&self.previous, &mut self.states, &mut self.accepts, letters)
     }
 
     /// Starts an episode: the environment resets and every automaton reads s_0.
@@ -540,7 +639,10 @@ impl<E: Env> Mdp<E> {
 
     fn restart(&mut self) -> StepEnd {
         self.steps = 0;
-        self.states.iter_mut().for_each(|s| *s = 0);
+        self.previous.iter_mut().for_each(|s| *s = 0);
+        for (i, a) in self.accepts.iter_mut().enumerate() {
+            *a = self.automata.is_accepting(i, 0);
+        }
         self.evaluate_predicates();
         self.move_automata();
         self.update_failed();
@@ -553,12 +655,14 @@ impl<E: Env> Mdp<E> {
 
     /// Applies an action and pays the reward.
     pub fn step(&mut self, action: &E::Action, rng: &mut StdRng) -> Transition {
-        self.previous.copy_from_slice(&self.states);
+        std::mem::swap(&mut self.previous, &mut self.states);
         self.env.step(action, rng);
         self.steps += 1;
         self.evaluate_predicates();
-        self.move_automata();
-        self.update_failed();
+        // failure is a function of the states: unchanged states, unchanged flags
+        if self.move_automata() {
+            self.update_failed();
+        }
         let last = self.order.len() - 1;
         let root = &self.tasks[self.order[last]].automaton;
         let (q, q2) = (self.previous[last], self.states[last]);
@@ -626,6 +730,7 @@ impl<E: Env> Mdp<E> {
 
     /// ρ(s, D) at the current state, with D from the automaton states before the move
     /// (`previous`) or now: D^q for a flat root, D^{q_C} for a hierarchical one.
+    #[inline(always)]
     fn dense_term(&mut self, previous: bool) -> (f64, Option<Literal>) {
         if self.hierarchical {
             self.dense_rho(previous)
@@ -637,17 +742,7 @@ impl<E: Env> Mdp<E> {
 
     /// ρ at the current state of D^q of the (flat) root in state q.
     fn flat_rho(&self, q: u32) -> (f64, Option<Literal>) {
-        let root = &self.tasks[self.order[self.order.len() - 1]];
-        let pred = |bit: usize| match root.atoms[bit] {
-            Atom::Pred(p) => p,
-            Atom::Task(_) => unreachable!("a flat root reads predicates"),
-        };
-        let (rho, lit) = guard_rho(
-            &self.progress[q as usize],
-            |bit| self.rho[pred(bit).index()],
-            self.settings.rho_max,
-        );
-        (rho, lit.map(|(bit, positive)| (pred(bit), positive)))
+        self.progress[q as usize].rho(self.rho(), self.settings.rho_max)
     }
 
     /// ρ at the current state of D^{q_C} for the automaton states before the move
@@ -671,9 +766,7 @@ impl<E: Env> Mdp<E> {
         } else {
             self.dense.table[key as usize].get_or_init(|| self.dense_guard(states))
         };
-        let (rho, lit) =
-            guard_rho(&g.guard, |bit| self.rho[g.preds[bit].index()], self.settings.rho_max);
-        (rho, lit.map(|(bit, positive)| (g.preds[bit], positive)))
+        g.rho(self.rho(), self.settings.rho_max)
     }
 
     /// D^{q_C}: the letters of the predicates beneath C on which the sub-hierarchy below C
@@ -750,32 +843,8 @@ impl<E: Env> Mdp<E> {
                 accepts = accepts.or(&letters);
             }
         }
-        DenseGuard { preds, guard: Guard::from_letters(&accepts) }
+        DenseGuard::new(&Guard::from_letters(&accepts), |bit| preds[bit])
     }
-}
-
-/// The robustness of a guard, the max over its cubes of the min over their literals (`true` is
-/// ρ_max, `false` is −ρ_max), and the literal (bit, positive) that attains it, the first of
-/// equals; `None` when no literal does.
-pub fn guard_rho(
-    guard: &Guard,
-    atom_rho: impl Fn(usize) -> f64,
-    rho_max: f64,
-) -> (f64, Option<(usize, bool)>) {
-    let mut best: Option<(f64, Option<(usize, bool)>)> = None;
-    for cube in guard.cubes() {
-        let mut min = (rho_max, None);
-        for (bit, positive) in cube.literals() {
-            let r = if positive { atom_rho(bit) } else { -atom_rho(bit) };
-            if r < min.0 {
-                min = (r, Some((bit, positive)));
-            }
-        }
-        if best.is_none_or(|b| min.0 > b.0) {
-            best = Some(min);
-        }
-    }
-    best.unwrap_or((-rho_max, None))
 }
 
 /// Whether `task` in state `q` can reach an accepting state on letters whose bits in `known`

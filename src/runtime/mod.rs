@@ -1,5 +1,6 @@
 //! Stage 5: FSA-augmented MDPs and the environments they are built over (SPEC 7, 8).
 
+mod automata;
 pub mod env;
 pub mod grid;
 pub mod mdp;
@@ -8,6 +9,7 @@ pub mod particle;
 pub mod particle_plots;
 pub mod ppo;
 pub mod ppo_train;
+mod program;
 pub mod qlearn;
 pub mod train;
 
