@@ -16,8 +16,8 @@ pub struct Automata {
     /// (care, value, target): the first cube of a state that a letter satisfies gives the
     /// successor.
     cubes: Vec<(u64, u64, u32)>,
-    /// Inputs: (predicate index, bit) and (child position, bit).
-    preds: Vec<(u32, u32)>,
+    /// Inputs: runs of predicates read as runs of bits, and (child position, bit).
+    preds: Vec<Run>,
     children: Vec<(u32, u32)>,
 }
 
@@ -27,6 +27,30 @@ struct Node {
     first_state: u32,
     preds: (u32, u32),
     children: (u32, u32),
+}
+
+/// Predicates `first..first + len` read as bits `bit..bit + len` of a letter (`len` ≤ 64):
+/// an automaton's predicate atoms are mostly consecutive predicates, so a letter is mostly a
+/// shift of the predicates' verdicts.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    first: u32,
+    bit: u32,
+    len: u32,
+}
+
+impl Run {
+    /// The run's bits of `holds` (bit p of word p / 64 is predicate p), in place in a letter.
+    #[inline]
+    fn read(self, holds: &[u64]) -> u64 {
+        let (word, shift) = ((self.first / 64) as usize, self.first % 64);
+        let mut bits = holds[word] >> shift;
+        if shift + self.len > 64 {
+            bits |= holds[word + 1] << (64 - shift);
+        }
+        let mask = if self.len == 64 { u64::MAX } else { (1 << self.len) - 1 };
+        (bits & mask) << self.bit
+    }
 }
 
 /// A state's cubes and whether it accepts.
@@ -51,9 +75,16 @@ impl Automata {
             let task = &tasks[t];
             let (preds, children) = (this.preds.len() as u32, this.children.len() as u32);
             for (bit, atom) in task.atoms.iter().enumerate() {
+                let bit = bit as u32;
                 match *atom {
-                    Atom::Pred(p) => this.preds.push((p.0, bit as u32)),
-                    Atom::Task(c) => this.children.push((position[c.index()] as u32, bit as u32)),
+                    Atom::Pred(p) => {
+                        let run = this.preds[preds as usize..].last_mut();
+                        match run {
+                            Some(r) if r.first + r.len == p.0 && r.bit + r.len == bit => r.len += 1,
+                            _ => this.preds.push(Run { first: p.0, bit, len: 1 }),
+                        }
+                    }
+                    Atom::Task(c) => this.children.push((position[c.index()] as u32, bit)),
                 }
             }
             this.nodes.push(Node {
@@ -77,11 +108,12 @@ impl Automata {
     }
 
     /// Each automaton's letter over its predicate atoms (its task atoms' bits 0), by position,
-    /// from the predicates' verdicts.
-    pub fn predicate_letters(&self, holds: &[bool], out: &mut [u64]) {
+    /// from the predicates' verdicts (bit p of word p / 64 is predicate p).
+    #[inline]
+    pub fn predicate_letters(&self, holds: &[u64], out: &mut [u64]) {
         for (node, letter) in self.nodes.iter().zip(out) {
-            let inputs = &self.preds[node.preds.0 as usize..node.preds.1 as usize];
-            *letter = inputs.iter().fold(0, |l, &(p, bit)| l | u64::from(holds[p as usize]) << bit);
+            let runs = &self.preds[node.preds.0 as usize..node.preds.1 as usize];
+            *letter = runs.iter().fold(0, |l, run| l | run.read(holds));
         }
     }
 

@@ -190,23 +190,24 @@ impl DenseGuard {
         let Some((&first, rest)) = self.ends.split_first() else {
             return (-rho_max, None);
         };
+        // selects, not branches: which literal is least changes from step to step
         let min_of = |literals: &[u32]| {
-            literals.iter().fold((rho_max, NO_LITERAL), |(min, at), &l| {
+            let (mut min, mut at) = (rho_max, NO_LITERAL);
+            for &l in literals {
                 let r = signed[l as usize];
-                if r < min {
-                    (r, l)
-                } else {
-                    (min, at)
-                }
-            })
+                let less = r < min;
+                min = if less { r } else { min };
+                at = if less { l } else { at };
+            }
+            (min, at)
         };
         let mut best = min_of(&self.literals[..first as usize]);
         let mut start = first as usize;
         for &end in rest {
-            let min = min_of(&self.literals[start..end as usize]);
-            if min.0 > best.0 {
-                best = min;
-            }
+            let (min, at) = min_of(&self.literals[start..end as usize]);
+            let more = min > best.0;
+            best.0 = if more { min } else { best.0 };
+            best.1 = if more { at } else { best.1 };
             start = end as usize;
         }
         let literal = (best.1 != NO_LITERAL).then_some((PredId(best.1 / 2), best.1 % 2 == 0));
@@ -230,9 +231,8 @@ struct Values {
     letters: Vec<u64>,
     /// The current row.
     row: usize,
-    /// Scratch for the verdicts and the robustness the program gives.
-    holds: Vec<bool>,
-    raw: Vec<f64>,
+    /// Scratch for the verdicts, bit p of word p / 64 predicate p's.
+    holds: Vec<u64>,
 }
 
 /// The dense guards D^{q_C} by automaton-state tuple, each computed the first time a tuple is
@@ -350,8 +350,7 @@ impl<E: Env> Mdp<E> {
             letters: if row_of.is_empty() { vec![0; n] } else { Vec::new() },
             row_of,
             row: 0,
-            holds: vec![false; preds],
-            raw: vec![0.0; preds],
+            holds: vec![0; preds.div_ceil(64)],
         };
         let automata = Automata::new(&tasks, &order, &position);
         let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
@@ -599,15 +598,18 @@ impl<E: Env> Mdp<E> {
             v.rho.resize(v.rho.len() + 2 * preds, 0.0);
             v.letters.resize(v.letters.len() + n, 0);
         }
-        v.program.run(self.env.observation(), &mut v.holds, &mut v.raw);
         let rho_max = self.settings.rho_max;
         let signed = &mut v.rho[v.row * 2 * preds..(v.row + 1) * 2 * preds];
-        for (pair, &r) in signed.chunks_exact_mut(2).zip(&v.raw) {
+        let holds = &mut v.holds;
+        v.program.run(self.env.observation(), |p, h, r| {
+            // a word's first predicate clears it (no call to clear the words first)
+            let word = &mut holds[p / 64];
+            *word = if p % 64 == 0 { 0 } else { *word } | u64::from(h) << (p % 64);
             let r = r.clamp(-rho_max, rho_max);
-            pair[0] = r;
-            pair[1] = -r;
-        }
-        self.automata.predicate_letters(&v.holds, &mut v.letters[v.row * n..(v.row + 1) * n]);
+            signed[2 * p] = r;
+            signed[2 * p + 1] = -r;
+        });
+        self.automata.predicate_letters(holds, &mut v.letters[v.row * n..(v.row + 1) * n]);
     }
 
     /// The predicates' robustness in the current state, signed (see [`Values::rho`]).

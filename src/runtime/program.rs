@@ -1,19 +1,71 @@
-//! The predicates of an augmented MDP compiled to closures over the observation: each
-//! expression node a closure that reads observation components directly, with the common
-//! leaves (`x - c`, `x - y`) fused, so a step evaluates every predicate without walking
-//! expression trees or looking vars up. It computes exactly what [`Predicate::eval`] does, in
-//! the same order of operations.
+//! The predicates of an augmented MDP compiled for a step: the shapes robotics predicates
+//! mostly have, a distance to a point (`norm(x - a, y - b)`, `abs(x - a) + abs(y - b)`) or
+//! a difference (`x - a`), evaluated in place; any other expression as closures, one a node,
+//! that read observation components directly. Either way a step evaluates every predicate
+//! without walking expression trees or looking vars up, and computes exactly what
+//! [`Predicate::eval`] does, in the same order of operations.
 
 use std::fmt;
 use std::sync::Arc;
 
-use crate::logic::{verdict, ArithOp, Expr, Func, Predicate, VarId};
+use crate::logic::{verdict, ArithOp, CmpOp, Expr, Func, Predicate, VarId};
 
 /// An expression over the observation.
 type Node = Arc<dyn Fn(&[f64]) -> f64 + Send + Sync>;
 
-/// A predicate over the observation: its verdict and (unbounded) robustness.
-type Test = Arc<dyn Fn(&[f64]) -> (bool, f64) + Send + Sync>;
+/// `o[i] - o[j]`, or `o[i] - c` (a plain component is `o[i] - 0`, and `o[i] + c` is
+/// `o[i] - (-c)`: the same numbers in IEEE arithmetic).
+#[derive(Clone, Copy, Debug)]
+enum Difference {
+    Obs(usize, usize),
+    Num(usize, f64),
+}
+
+impl Difference {
+    #[inline(always)]
+    fn eval(self, o: &[f64]) -> f64 {
+        match self {
+            Difference::Obs(i, j) => o[i] - o[j],
+            Difference::Num(i, c) => o[i] - c,
+        }
+    }
+}
+
+/// A side of a comparison.
+#[derive(Clone)]
+enum Side {
+    /// `norm(d1, d2)`
+    Norm(Difference, Difference),
+    /// `abs(d1) + abs(d2)`
+    Manhattan(Difference, Difference),
+    Difference(Difference),
+    Num(f64),
+    Node(Node),
+}
+
+impl Side {
+    #[inline(always)]
+    fn eval(&self, o: &[f64]) -> f64 {
+        match self {
+            Side::Norm(a, b) => {
+                let (a, b) = (a.eval(o), b.eval(o));
+                (a * a + b * b).sqrt()
+            }
+            Side::Manhattan(a, b) => a.eval(o).abs() + b.eval(o).abs(),
+            Side::Difference(d) => d.eval(o),
+            Side::Num(v) => *v,
+            Side::Node(n) => n(o),
+        }
+    }
+}
+
+/// A compiled predicate.
+#[derive(Clone)]
+struct Test {
+    lhs: Side,
+    op: CmpOp,
+    rhs: Side,
+}
 
 /// Every predicate of an MDP, compiled.
 #[derive(Clone)]
@@ -31,14 +83,20 @@ impl Program {
     /// The program of `preds`, whose var i is observation component `var_obs[i]`.
     pub fn new(preds: &[Predicate], var_obs: &[usize]) -> Program {
         let compiler = Compiler { var_obs };
-        Program { tests: preds.iter().map(|p| compiler.predicate(p)).collect() }
+        let tests = preds
+            .iter()
+            .map(|p| Test { lhs: compiler.side(&p.lhs), op: p.op, rhs: compiler.side(&p.rhs) })
+            .collect();
+        Program { tests }
     }
 
-    /// Evaluates every predicate on `obs`: its verdict in `holds` and its (unbounded)
-    /// robustness in `rho`, both by predicate index.
-    pub fn run(&self, obs: &[f64], holds: &mut [bool], rho: &mut [f64]) {
-        for ((test, h), r) in self.tests.iter().zip(holds).zip(rho) {
-            (*h, *r) = test(obs);
+    /// Evaluates every predicate on `obs`, calling `out` with each one's index, verdict and
+    /// (unbounded) robustness, in order.
+    #[inline(always)]
+    pub fn run(&self, obs: &[f64], mut out: impl FnMut(usize, bool, f64)) {
+        for (i, t) in self.tests.iter().enumerate() {
+            let (holds, rho) = verdict(t.op, t.lhs.eval(obs), t.rhs.eval(obs));
+            out(i, holds, rho);
         }
     }
 }
@@ -70,16 +128,38 @@ impl Compiler<'_> {
         self.var_obs[var.index()]
     }
 
-    fn predicate(&self, p: &Predicate) -> Test {
-        let op = p.op;
-        let lhs = self.operand(&p.lhs).into_node();
-        match self.operand(&p.rhs) {
-            Operand::Num(v) => Arc::new(move |o| verdict(op, lhs(o), v)),
-            rhs => {
-                let rhs = rhs.into_node();
-                Arc::new(move |o| verdict(op, lhs(o), rhs(o)))
+    fn side(&self, e: &Expr) -> Side {
+        let abs_of = |e: &Expr| match e {
+            Expr::Call(Func::Abs, args) if args.len() == 1 => self.difference(&args[0]),
+            _ => None,
+        };
+        let shape = match e {
+            Expr::Num(v) => return Side::Num(*v),
+            Expr::Call(Func::Norm, args) if args.len() == 2 => self
+                .difference(&args[0])
+                .zip(self.difference(&args[1]))
+                .map(|(a, b)| Side::Norm(a, b)),
+            Expr::Binary(ArithOp::Add, a, b) => {
+                abs_of(a).zip(abs_of(b)).map(|(a, b)| Side::Manhattan(a, b))
             }
-        }
+            e => self.difference(e).map(Side::Difference),
+        };
+        shape.unwrap_or_else(|| Side::Node(self.operand(e).into_node()))
+    }
+
+    fn difference(&self, e: &Expr) -> Option<Difference> {
+        Some(match e {
+            Expr::Var(v) => Difference::Num(self.obs(*v), 0.0),
+            Expr::Binary(op, a, b) => match (op, &**a, &**b) {
+                (ArithOp::Sub, Expr::Var(a), Expr::Var(b)) => {
+                    Difference::Obs(self.obs(*a), self.obs(*b))
+                }
+                (ArithOp::Sub, Expr::Var(a), Expr::Num(c)) => Difference::Num(self.obs(*a), *c),
+                (ArithOp::Add, Expr::Var(a), Expr::Num(c)) => Difference::Num(self.obs(*a), -c),
+                _ => return None,
+            },
+            _ => return None,
+        })
     }
 
     fn operand(&self, e: &Expr) -> Operand {
@@ -148,7 +228,6 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::logic::CmpOp;
 
     const VARS: u32 = 5;
 
@@ -185,9 +264,35 @@ mod tests {
         })
     }
 
+    /// The shapes the program evaluates in place (distances to a point, differences), or
+    /// near misses of them.
+    fn shaped() -> impl Strategy<Value = Expr> {
+        let var = (0..VARS).prop_map(|v| Box::new(Expr::Var(VarId(v))));
+        let num =
+            prop_oneof![Just(0.0), Just(-0.0), -10.0..10.0].prop_map(|v| Box::new(Expr::Num(v)));
+        let op = prop_oneof![Just(ArithOp::Add), Just(ArithOp::Sub), Just(ArithOp::Mul)];
+        let difference = prop_oneof![
+            var.clone().prop_map(|v| *v),
+            (op.clone(), var.clone(), var.clone()).prop_map(|(op, a, b)| Expr::Binary(op, a, b)),
+            (op, var, num).prop_map(|(op, a, c)| Expr::Binary(op, a, c)),
+        ];
+        let abs = difference.clone().prop_map(|d| Expr::Call(Func::Abs, vec![d]));
+        prop_oneof![
+            (difference.clone(), difference.clone())
+                .prop_map(|(a, b)| Expr::Call(Func::Norm, vec![a, b])),
+            (abs.clone(), abs).prop_map(|(a, b)| Expr::Binary(
+                ArithOp::Add,
+                Box::new(a),
+                Box::new(b)
+            )),
+            difference,
+        ]
+    }
+
     fn predicate() -> impl Strategy<Value = Predicate> {
         let op = prop_oneof![Just(CmpOp::Lt), Just(CmpOp::Le), Just(CmpOp::Gt), Just(CmpOp::Ge)];
-        (expr(), op, expr()).prop_map(|(lhs, op, rhs)| Predicate { name: None, lhs, op, rhs })
+        let side = || prop_oneof![expr(), shaped()];
+        (side(), op, side()).prop_map(|(lhs, op, rhs)| Predicate { name: None, lhs, op, rhs })
     }
 
     proptest! {
@@ -204,7 +309,7 @@ mod tests {
             let mut holds = vec![false; preds.len()];
             let mut rho = vec![0.0; preds.len()];
             for _ in 0..2 {
-                program.run(&obs, &mut holds, &mut rho);
+                program.run(&obs, |i, h, r| (holds[i], rho[i]) = (h, r));
                 for (i, p) in preds.iter().enumerate() {
                     let (h, r) = p.eval(&|v| obs[var_obs[v.index()]]);
                     prop_assert_eq!(holds[i], h);
