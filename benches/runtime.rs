@@ -4,7 +4,8 @@
 //! particle task: 7 predicates over 18 observations, 4 automata). The particle-sized steps
 //! replay recorded observations, so they time the automata and the reward, not the dynamics.
 //! The goal is tens of nanoseconds for a grid step, with no allocation on the step path (a
-//! test, `tests/step_alloc.rs`, counts them).
+//! test, `tests/step_alloc.rs`, counts them), and as fast with 40 predicates (nothing of size
+//! 2^predicates is read).
 //!
 //! Run: `cargo bench --bench runtime`.
 
@@ -29,6 +30,25 @@ fn artifact(file: &str, flat: bool) -> Artifact {
 fn grid_mdp(flat: bool) -> Mdp<Grid> {
     let art = artifact("grid.tl", flat);
     let grid = Grid::new(9, |x, y| (x + y) as i64 % 3 == 1);
+    Mdp::new(grid, &art, art.root.index(), Settings::default()).unwrap()
+}
+
+/// The grid with 40 one-cell regions: two sub-tasks, each to visit one of 20, and a root over
+/// both (as `tests/scale.rs` trains on); its automata read 40 predicates.
+fn forty_mdp(flat: bool) -> Mdp<Grid> {
+    let mut text = String::from("var x, y;\n");
+    let cells = (0..81).map(|c| (c % 9, c / 9)).filter(|(x, y)| (x + y) % 2 == 0).take(40);
+    for (i, (x, y)) in cells.enumerate() {
+        text.push_str(&format!("pred r{i} = abs(x - {x}) + abs(y - {y}) < 0.5;\n"));
+    }
+    let any =
+        |r: std::ops::Range<usize>| r.map(|i| format!("F r{i}")).collect::<Vec<_>>().join(" | ");
+    text.push_str(&format!("task a = {};\ntask b = {};\n", any(0..20), any(20..40)));
+    text.push_str("task main = F a & F b;\n");
+    let spec = tlc::load_spec(&Source::new("forty.tl", text.as_str()), &[]).unwrap();
+    let art =
+        Artifact::compile(&spec, &[], spec.root().unwrap(), flat, DEFAULT_MAX_STATES).unwrap();
+    let grid = Grid::new(9, |x, y| (x + y) as i64 % 2 == 1);
     Mdp::new(grid, &art, art.root.index(), Settings::default()).unwrap()
 }
 
@@ -91,21 +111,26 @@ fn steps(c: &mut Criterion) {
         let tag = if reward == Reward::Paper { "paper" } else { "potential" };
         for flat in [false, true] {
             let kind = if flat { "flat" } else { "hierarchical" };
-            let mut mdp = grid_mdp(flat);
             let mut rng = StdRng::seed_from_u64(0);
             let actions: Vec<usize> = (0..4096).map(|_| rng.gen_range(0..ACTIONS)).collect();
-            mdp.reset(&mut rng);
-            let mut i = 0;
-            group.bench_function(format!("grid, {kind}, {tag}"), |b| {
-                b.iter(|| {
-                    i = (i + 1) & 4095;
-                    let t = mdp.step(&actions[i], &mut rng);
-                    if t.end.terminated || t.end.truncated {
-                        mdp.reset(&mut rng);
-                    }
-                    t.reward
-                })
-            });
+            let grids = [("grid", grid_mdp(flat)), ("grid with 40 predicates", forty_mdp(flat))];
+            for (world, mut mdp) in grids {
+                if world != "grid" && reward != Reward::Paper {
+                    continue;
+                }
+                mdp.reset(&mut rng);
+                let mut i = 0;
+                group.bench_function(format!("{world}, {kind}, {tag}"), |b| {
+                    b.iter(|| {
+                        i = (i + 1) & 4095;
+                        let t = mdp.step(&actions[i], &mut rng);
+                        if t.end.terminated || t.end.truncated {
+                            mdp.reset(&mut rng);
+                        }
+                        t.reward
+                    })
+                });
+            }
             let mut mdp = particle_mdp(flat);
             mdp.reset(&mut rng);
             group.bench_function(format!("particle-sized, {kind}, {tag}"), |b| {

@@ -16,9 +16,9 @@ pub struct Automata {
     /// (care, value, target): the first cube of a state that a letter satisfies gives the
     /// successor.
     cubes: Vec<(u64, u64, u32)>,
-    /// Inputs: runs of predicates read as runs of bits, and (child position, bit).
+    /// Inputs: runs of predicates, and of children (by position), read as runs of bits.
     preds: Vec<Run>,
-    children: Vec<(u32, u32)>,
+    children: Vec<Run>,
 }
 
 /// Where an automaton's states and inputs are.
@@ -29,9 +29,9 @@ struct Node {
     children: (u32, u32),
 }
 
-/// Predicates `first..first + len` read as bits `bit..bit + len` of a letter (`len` ≤ 64):
-/// an automaton's predicate atoms are mostly consecutive predicates, so a letter is mostly a
-/// shift of the predicates' verdicts.
+/// Flags `first..first + len` (predicates' verdicts, children's acceptance) read as bits
+/// `bit..bit + len` of a letter (`len` ≤ 64): an automaton's atoms are mostly consecutive
+/// predicates and consecutive children, so a letter is mostly a shift of the flags.
 #[derive(Clone, Copy, Debug)]
 struct Run {
     first: u32,
@@ -39,17 +39,62 @@ struct Run {
     len: u32,
 }
 
-impl Run {
-    /// The run's bits of `holds` (bit p of word p / 64 is predicate p), in place in a letter.
+/// Flags by index, bit i of word i / 64 flag i.
+#[derive(Clone, Debug)]
+pub struct Bits(Vec<u64>);
+
+impl Bits {
+    /// `len` flags, all off.
+    pub fn new(len: usize) -> Bits {
+        Bits(vec![0; len.div_ceil(64)])
+    }
+
+    /// Flag i.
     #[inline]
-    fn read(self, holds: &[u64]) -> u64 {
-        let (word, shift) = ((self.first / 64) as usize, self.first % 64);
-        let mut bits = holds[word] >> shift;
-        if shift + self.len > 64 {
-            bits |= holds[word + 1] << (64 - shift);
+    pub fn get(&self, i: usize) -> bool {
+        self.0[i / 64] >> (i % 64) & 1 == 1
+    }
+
+    /// Sets flag i to `on`.
+    #[inline]
+    pub fn set(&mut self, i: usize, on: bool) {
+        let word = &mut self.0[i / 64];
+        *word = *word & !(1 << (i % 64)) | u64::from(on) << (i % 64);
+    }
+
+    /// Turns flag i on if `on` (leaves it as it is otherwise).
+    #[inline]
+    pub fn or(&mut self, i: usize, on: bool) {
+        self.0[i / 64] |= u64::from(on) << (i % 64);
+    }
+
+    /// Turns every flag off.
+    #[inline]
+    pub fn clear(&mut self) {
+        match self.0.as_mut_slice() {
+            [word] => *word = 0, // no call to clear one word
+            words => words.fill(0),
         }
-        let mask = if self.len == 64 { u64::MAX } else { (1 << self.len) - 1 };
-        (bits & mask) << self.bit
+    }
+
+    /// The flags of `run`, in place in a letter.
+    #[inline]
+    fn read(&self, run: Run) -> u64 {
+        let (word, shift) = ((run.first / 64) as usize, run.first % 64);
+        let mut bits = self.0[word] >> shift;
+        if shift + run.len > 64 {
+            bits |= self.0[word + 1] << (64 - shift);
+        }
+        let mask = if run.len == 64 { u64::MAX } else { (1 << run.len) - 1 };
+        (bits & mask) << run.bit
+    }
+}
+
+/// Appends flag `first` at letter bit `bit` to the runs since `since`, extending the last.
+fn extend(runs: &mut Vec<Run>, since: usize, first: u32, bit: u32) {
+    match runs[since..].last_mut() {
+        Some(r) if r.first + r.len == first && r.bit + r.len == bit => r.len += 1,
+        _ => runs.push(Run { first, bit, len: 1 }),
     }
 }
 
@@ -75,16 +120,12 @@ impl Automata {
             let task = &tasks[t];
             let (preds, children) = (this.preds.len() as u32, this.children.len() as u32);
             for (bit, atom) in task.atoms.iter().enumerate() {
-                let bit = bit as u32;
                 match *atom {
-                    Atom::Pred(p) => {
-                        let run = this.preds[preds as usize..].last_mut();
-                        match run {
-                            Some(r) if r.first + r.len == p.0 && r.bit + r.len == bit => r.len += 1,
-                            _ => this.preds.push(Run { first: p.0, bit, len: 1 }),
-                        }
+                    Atom::Pred(p) => extend(&mut this.preds, preds as usize, p.0, bit as u32),
+                    Atom::Task(c) => {
+                        let at = position[c.index()] as u32;
+                        extend(&mut this.children, children as usize, at, bit as u32)
                     }
-                    Atom::Task(c) => this.children.push((position[c.index()] as u32, bit)),
                 }
             }
             this.nodes.push(Node {
@@ -108,12 +149,12 @@ impl Automata {
     }
 
     /// Each automaton's letter over its predicate atoms (its task atoms' bits 0), by position,
-    /// from the predicates' verdicts (bit p of word p / 64 is predicate p).
+    /// from the predicates' verdicts.
     #[inline]
-    pub fn predicate_letters(&self, holds: &[u64], out: &mut [u64]) {
+    pub fn predicate_letters(&self, holds: &Bits, out: &mut [u64]) {
         for (node, letter) in self.nodes.iter().zip(out) {
             let runs = &self.preds[node.preds.0 as usize..node.preds.1 as usize];
-            *letter = runs.iter().fold(0, |l, run| l | run.read(holds));
+            *letter = runs.iter().fold(0, |l, &run| l | holds.read(run));
         }
     }
 
@@ -121,6 +162,19 @@ impl Automata {
     #[inline]
     pub fn is_accepting(&self, i: usize, q: u32) -> bool {
         self.states[(self.nodes[i].first_state + q) as usize].accepting
+    }
+
+    /// The successor of state `q` of automaton `first_state`'s on `letter`.
+    #[inline(always)]
+    fn successor(&self, first_state: u32, q: u32, letter: u64) -> u32 {
+        let (a, b) = self.states[(first_state + q) as usize].cubes;
+        let Some(&(_, _, target)) = self.cubes[a as usize..b as usize]
+            .iter()
+            .find(|&&(care, value, _)| letter & care == value)
+        else {
+            unreachable!("the guards leaving a state cover every letter")
+        };
+        target
     }
 
     /// Moves every automaton bottom-up from `from` into `to`: automaton i reads
@@ -131,29 +185,63 @@ impl Automata {
         &self,
         from: &[u32],
         to: &mut [u32],
-        accepts: &mut [bool],
+        accepts: &mut Bits,
         predicate_letters: &[u64],
     ) -> bool {
+        if let ([q], [next], [_]) = (from, &mut *to, self.nodes.as_slice()) {
+            // one automaton (a flat task): no children, and much less to set up
+            *next = self.successor(0, *q, predicate_letters[0]);
+            if *next == *q {
+                return false;
+            }
+            accepts.set(0, self.states[*next as usize].accepting);
+            return true;
+        }
         let mut changed = false;
         for (i, node) in self.nodes.iter().enumerate() {
             let q = from[i];
             let mut letter = predicate_letters[i];
-            for &(j, bit) in &self.children[node.children.0 as usize..node.children.1 as usize] {
-                letter |= u64::from(accepts[j as usize]) << bit;
+            for &run in &self.children[node.children.0 as usize..node.children.1 as usize] {
+                letter |= accepts.read(run);
             }
-            let (a, b) = self.states[(node.first_state + q) as usize].cubes;
-            let Some(&(_, _, target)) = self.cubes[a as usize..b as usize]
-                .iter()
-                .find(|&&(care, value, _)| letter & care == value)
-            else {
-                unreachable!("the guards leaving a state cover every letter")
-            };
+            let target = self.successor(node.first_state, q, letter);
             to[i] = target;
             if target != q {
-                accepts[i] = self.states[(node.first_state + target) as usize].accepting;
+                accepts.set(i, self.states[(node.first_state + target) as usize].accepting);
                 changed = true;
             }
         }
         changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        /// A run reads the flags it names, in place, across word boundaries too.
+        #[test]
+        fn runs_read_their_flags(
+            flags in prop::collection::vec(any::<bool>(), 1..200),
+            first in 0usize..200,
+            len in 1u32..=64,
+            bit in 0u32..64,
+        ) {
+            let first = first % flags.len();
+            let len = len.min((flags.len() - first) as u32).min(64 - bit);
+            prop_assume!(len > 0);
+            let mut bits = Bits::new(flags.len());
+            for (i, &f) in flags.iter().enumerate() {
+                bits.set(i, !f);
+                bits.set(i, f);
+                prop_assert_eq!(bits.get(i), f);
+            }
+            let run = Run { first: first as u32, bit, len };
+            let want = (0..len).fold(0u64, |l, k| l | u64::from(flags[first + k as usize]) << (bit + k));
+            prop_assert_eq!(bits.read(run), want);
+        }
     }
 }

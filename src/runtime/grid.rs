@@ -46,17 +46,20 @@ impl Grid {
     }
 
     /// The current cell.
+    #[inline]
     pub fn cell(&self) -> (i64, i64) {
         self.cell
     }
 
     /// Puts the agent in a cell.
+    #[inline]
     pub fn set_cell(&mut self, x: i64, y: i64) {
         self.cell = (x, y);
         self.obs = [x as f64, y as f64];
     }
 
     /// Where `action` leads from `(x, y)`.
+    #[inline]
     pub fn next_cell(&self, (x, y): (i64, i64), action: usize) -> (i64, i64) {
         // a table, not a match: actions are random, and a mispredicted branch costs more
         // than the rest of the step
@@ -78,6 +81,7 @@ impl Env for Grid {
         &self.names
     }
 
+    #[inline]
     fn observation(&self) -> &[f64] {
         &self.obs
     }
@@ -87,6 +91,7 @@ impl Env for Grid {
         self.set_cell(x, y);
     }
 
+    #[inline]
     fn step(&mut self, action: &usize, _rng: &mut StdRng) {
         let (x, y) = self.next_cell(self.cell(), *action);
         self.set_cell(x, y);
@@ -96,6 +101,7 @@ impl Env for Grid {
         Some((self.size * self.size) as usize)
     }
 
+    #[inline]
     fn state_index(&self) -> usize {
         let (x, y) = self.cell();
         (y * self.size + x) as usize

@@ -60,7 +60,7 @@ use std::sync::{Arc, Mutex, MutexGuard, OnceLock, PoisonError};
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
 
-use super::automata::Automata;
+use super::automata::{Automata, Bits};
 use super::env::{Env, StepEnd};
 use super::program::Program;
 use crate::artifact::Artifact;
@@ -160,6 +160,9 @@ struct DenseGuard {
     /// Where each cube's literals end in `literals`.
     ends: Vec<u32>,
     literals: Vec<u32>,
+    /// Whether every cube is one literal (a disjunction of literals, as guards that leave a
+    /// state on any of several regions are).
+    singles: bool,
 }
 
 /// No literal (a `true` cube's).
@@ -178,8 +181,9 @@ impl DenseGuard {
                 );
                 literals.len() as u32
             })
-            .collect();
-        DenseGuard { ends, literals }
+            .collect::<Vec<u32>>();
+        let singles = ends.iter().zip(1..).all(|(&end, i)| end == i);
+        DenseGuard { ends, literals, singles }
     }
 
     /// The robustness of the guard, the max over its cubes of the min over their literals
@@ -191,6 +195,25 @@ impl DenseGuard {
             return (-rho_max, None);
         };
         // selects, not branches: which literal is least changes from step to step
+        if self.singles {
+            let of = |l: u32| {
+                let r = signed[l as usize];
+                if r < rho_max {
+                    (r, l)
+                } else {
+                    (rho_max, NO_LITERAL)
+                }
+            };
+            let mut best = of(self.literals[0]);
+            for &l in &self.literals[1..] {
+                let (r, at) = of(l);
+                let more = r > best.0;
+                best.0 = if more { r } else { best.0 };
+                best.1 = if more { at } else { best.1 };
+            }
+            let literal = (best.1 != NO_LITERAL).then_some((PredId(best.1 / 2), best.1 % 2 == 0));
+            return (best.0, literal);
+        }
         let min_of = |literals: &[u32]| {
             let (mut min, mut at) = (rho_max, NO_LITERAL);
             for &l in literals {
@@ -231,8 +254,8 @@ struct Values {
     letters: Vec<u64>,
     /// The current row.
     row: usize,
-    /// Scratch for the verdicts, bit p of word p / 64 predicate p's.
-    holds: Vec<u64>,
+    /// Scratch for the verdicts.
+    holds: Bits,
 }
 
 /// The dense guards D^{q_C} by automaton-state tuple, each computed the first time a tuple is
@@ -270,7 +293,7 @@ pub struct Mdp<E: Env> {
     states: Vec<u32>,
     previous: Vec<u32>,
     /// By position, whether that automaton accepts in its state.
-    accepts: Vec<bool>,
+    accepts: Bits,
     values: Values,
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
@@ -281,6 +304,9 @@ pub struct Mdp<E: Env> {
     dense_seen: FxHashMap<u64, Arc<DenseGuard>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
+    /// The mixed-radix indices of `states` and `previous`.
+    key: u64,
+    previous_key: u64,
     potential: f64,
     /// By position in `order`, each state's distance to acceptance (transitions; the trap and
     /// states that cannot accept count 0, they end the episode or never progress).
@@ -350,7 +376,7 @@ impl<E: Env> Mdp<E> {
             letters: if row_of.is_empty() { vec![0; n] } else { Vec::new() },
             row_of,
             row: 0,
-            holds: vec![0; preds.div_ceil(64)],
+            holds: Bits::new(preds),
         };
         let automata = Automata::new(&tasks, &order, &position);
         let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
@@ -384,7 +410,7 @@ impl<E: Env> Mdp<E> {
             env,
             preds: artifact.preds.clone(),
             var_obs,
-            accepts: (0..n).map(|i| automata.is_accepting(i, 0)).collect(),
+            accepts: Bits::new(n),
             automata,
             values,
             tasks,
@@ -403,6 +429,8 @@ impl<E: Env> Mdp<E> {
             }),
             dense_seen: FxHashMap::default(),
             radix,
+            key: 0,
+            previous_key: 0,
             potential: 0.0,
             distance,
             settings,
@@ -474,15 +502,16 @@ impl<E: Env> Mdp<E> {
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
         for (i, &q) in states.iter().enumerate() {
-            self.accepts[i] = self.automata.is_accepting(i, q);
+            self.accepts.set(i, self.automata.is_accepting(i, q));
         }
+        self.key = self.tuple_key(states);
         self.update_failed();
         self.potential = self.phi().0;
     }
 
     /// Whether the root accepts.
     pub fn root_accepts(&self) -> bool {
-        self.accepts[self.order.len() - 1]
+        self.accepts.get(self.order.len() - 1)
     }
 
     /// Whether the root accepts in the automaton-state tuple `states`.
@@ -515,7 +544,7 @@ impl<E: Env> Mdp<E> {
                     let j = self.position[c.index()];
                     if self.failed[j] {
                         known |= 1 << bit;
-                    } else if self.accepts[j] {
+                    } else if self.accepts.get(j) {
                         known |= 1 << bit;
                         value |= 1 << bit;
                     }
@@ -601,10 +630,9 @@ impl<E: Env> Mdp<E> {
         let rho_max = self.settings.rho_max;
         let signed = &mut v.rho[v.row * 2 * preds..(v.row + 1) * 2 * preds];
         let holds = &mut v.holds;
+        holds.clear();
         v.program.run(self.env.observation(), |p, h, r| {
-            // a word's first predicate clears it (no call to clear the words first)
-            let word = &mut holds[p / 64];
-            *word = if p % 64 == 0 { 0 } else { *word } | u64::from(h) << (p % 64);
+            holds.or(p, h);
             let r = r.clamp(-rho_max, rho_max);
             signed[2 * p] = r;
             signed[2 * p + 1] = -r;
@@ -642,11 +670,13 @@ impl<E: Env> Mdp<E> {
     fn restart(&mut self) -> StepEnd {
         self.steps = 0;
         self.previous.iter_mut().for_each(|s| *s = 0);
-        for (i, a) in self.accepts.iter_mut().enumerate() {
-            *a = self.automata.is_accepting(i, 0);
+        for i in 0..self.order.len() {
+            self.accepts.set(i, self.automata.is_accepting(i, 0));
         }
         self.evaluate_predicates();
         self.move_automata();
+        self.previous_key = 0;
+        self.key = self.tuple_key(&self.states);
         self.update_failed();
         self.potential = self.phi().0;
         StepEnd {
@@ -658,11 +688,13 @@ impl<E: Env> Mdp<E> {
     /// Applies an action and pays the reward.
     pub fn step(&mut self, action: &E::Action, rng: &mut StdRng) -> Transition {
         std::mem::swap(&mut self.previous, &mut self.states);
+        self.previous_key = self.key;
         self.env.step(action, rng);
         self.steps += 1;
         self.evaluate_predicates();
         // failure is a function of the states: unchanged states, unchanged flags
         if self.move_automata() {
+            self.key = self.tuple_key(&self.states);
             self.update_failed();
         }
         let last = self.order.len() - 1;
@@ -750,8 +782,8 @@ impl<E: Env> Mdp<E> {
     /// ρ at the current state of D^{q_C} for the automaton states before the move
     /// (`previous`) or now; guards are computed once per tuple and cached.
     fn dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
-        let states = if previous { &self.previous } else { &self.states };
-        let key = states.iter().zip(&self.radix).fold(0u64, |k, (&q, &r)| k * r + u64::from(q));
+        let (states, key) =
+            if previous { (&self.previous, self.previous_key) } else { (&self.states, self.key) };
         let g = if self.dense.table.is_empty() {
             if !self.dense_seen.contains_key(&key) {
                 let known = lock(&self.dense.map).get(&key).cloned();
@@ -769,6 +801,11 @@ impl<E: Env> Mdp<E> {
             self.dense.table[key as usize].get_or_init(|| self.dense_guard(states))
         };
         g.rho(self.rho(), self.settings.rho_max)
+    }
+
+    /// The mixed-radix index of an automaton-state tuple.
+    fn tuple_key(&self, states: &[u32]) -> u64 {
+        states.iter().zip(&self.radix).fold(0, |k, (&q, &r)| k * r + u64::from(q))
     }
 
     /// D^{q_C}: the letters of the predicates beneath C on which the sub-hierarchy below C
@@ -906,4 +943,60 @@ fn distances(task: &TaskAutomaton) -> Vec<u32> {
         }
     }
     d.iter().map(|&x| if x == u32::MAX { 0 } else { x }).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::automaton::Cube;
+
+    /// ρ of a guard as the paper defines it, written plainly: the max over cubes of the min
+    /// over literals, the first of equals attaining it.
+    fn reference(guard: &Guard, rho: &[f64], rho_max: f64) -> (f64, Option<Literal>) {
+        let mut best: Option<(f64, Option<Literal>)> = None;
+        for cube in guard.cubes() {
+            let mut min = (rho_max, None);
+            for (p, positive) in cube.literals() {
+                let r = if positive { rho[p] } else { -rho[p] };
+                if r < min.0 {
+                    min = (r, Some((PredId(p as u32), positive)));
+                }
+            }
+            if best.is_none_or(|b| min.0 > b.0) {
+                best = Some(min);
+            }
+        }
+        best.unwrap_or((-rho_max, None))
+    }
+
+    proptest! {
+        /// The guard as a step reads it gives the value and the witness of the plain
+        /// definition, on guards of one-literal cubes and on any others, with ties, zeros of
+        /// both signs and values at ρ_max.
+        #[test]
+        fn dense_guards_agree_with_the_definition(
+            cubes in prop::collection::vec((0u64..64, 0u64..64), 0..6),
+            singles in any::<bool>(),
+            rho in prop::collection::vec(
+                prop_oneof![Just(0.0), Just(-0.0), Just(1.0), Just(-1.0), Just(2.0), -3.0..3.0], 6),
+        ) {
+            let rho_max = 2.0;
+            let cubes: Vec<Cube> = cubes
+                .into_iter()
+                .map(|(care, value)| {
+                    let care = if singles { 1 << (care % 6) } else { care };
+                    Cube::new(care, value & care)
+                })
+                .collect();
+            let guard = Guard::from_cubes(cubes);
+            let signed: Vec<f64> = rho.iter().flat_map(|&r| [r, -r]).collect();
+            let dense = DenseGuard::new(&guard, |bit| PredId(bit as u32));
+            let (value, witness) = dense.rho(&signed, rho_max);
+            let (want, want_witness) = reference(&guard, &rho, rho_max);
+            prop_assert_eq!(value.to_bits(), want.to_bits());
+            prop_assert_eq!(witness, want_witness);
+        }
+    }
 }

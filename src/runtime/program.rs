@@ -67,15 +67,31 @@ struct Test {
     rhs: Side,
 }
 
+/// `norm(o[x] - o[a], o[y] - o[b]) op c`: the distance of a point to a point that moves
+/// (a region's centre in the observation), the particle task's predicates; evaluated in a
+/// loop of their own, with nothing to choose between.
+#[derive(Clone, Copy, Debug)]
+struct Near {
+    pred: u32,
+    x: u32,
+    a: u32,
+    y: u32,
+    b: u32,
+    op: CmpOp,
+    c: f64,
+}
+
 /// Every predicate of an MDP, compiled.
 #[derive(Clone)]
 pub struct Program {
-    tests: Vec<Test>,
+    near: Vec<Near>,
+    /// The others, with their predicate's index.
+    tests: Vec<(u32, Test)>,
 }
 
 impl fmt::Debug for Program {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Program({} predicates)", self.tests.len())
+        write!(f, "Program({} + {} predicates)", self.near.len(), self.tests.len())
     }
 }
 
@@ -83,20 +99,32 @@ impl Program {
     /// The program of `preds`, whose var i is observation component `var_obs[i]`.
     pub fn new(preds: &[Predicate], var_obs: &[usize]) -> Program {
         let compiler = Compiler { var_obs };
-        let tests = preds
-            .iter()
-            .map(|p| Test { lhs: compiler.side(&p.lhs), op: p.op, rhs: compiler.side(&p.rhs) })
-            .collect();
-        Program { tests }
+        let mut program = Program { near: Vec::new(), tests: Vec::new() };
+        for (i, p) in preds.iter().enumerate() {
+            let (pred, op) = (i as u32, p.op);
+            match (compiler.side(&p.lhs), compiler.side(&p.rhs)) {
+                (Side::Norm(Difference::Obs(x, a), Difference::Obs(y, b)), Side::Num(c)) => {
+                    let [x, a, y, b] = [x, a, y, b].map(|k| k as u32);
+                    program.near.push(Near { pred, x, a, y, b, op, c });
+                }
+                (lhs, rhs) => program.tests.push((pred, Test { lhs, op, rhs })),
+            }
+        }
+        program
     }
 
     /// Evaluates every predicate on `obs`, calling `out` with each one's index, verdict and
-    /// (unbounded) robustness, in order.
+    /// (unbounded) robustness (in no fixed order).
     #[inline(always)]
-    pub fn run(&self, obs: &[f64], mut out: impl FnMut(usize, bool, f64)) {
-        for (i, t) in self.tests.iter().enumerate() {
-            let (holds, rho) = verdict(t.op, t.lhs.eval(obs), t.rhs.eval(obs));
-            out(i, holds, rho);
+    pub fn run(&self, o: &[f64], mut out: impl FnMut(usize, bool, f64)) {
+        for t in &self.near {
+            let (dx, dy) = (o[t.x as usize] - o[t.a as usize], o[t.y as usize] - o[t.b as usize]);
+            let (holds, rho) = verdict(t.op, (dx * dx + dy * dy).sqrt(), t.c);
+            out(t.pred as usize, holds, rho);
+        }
+        for (pred, t) in &self.tests {
+            let (holds, rho) = verdict(t.op, t.lhs.eval(o), t.rhs.eval(o));
+            out(*pred as usize, holds, rho);
         }
     }
 }
@@ -292,7 +320,16 @@ mod tests {
     fn predicate() -> impl Strategy<Value = Predicate> {
         let op = prop_oneof![Just(CmpOp::Lt), Just(CmpOp::Le), Just(CmpOp::Gt), Just(CmpOp::Ge)];
         let side = || prop_oneof![expr(), shaped()];
-        (side(), op, side()).prop_map(|(lhs, op, rhs)| Predicate { name: None, lhs, op, rhs })
+        let var = || (0..VARS).prop_map(|v| Box::new(Expr::Var(VarId(v))));
+        let moving = (var(), var()).prop_map(|(x, a)| Expr::Binary(ArithOp::Sub, x, a));
+        let near = (moving.clone(), moving, op.clone(), -2.0..2.0).prop_map(|(dx, dy, op, c)| {
+            let lhs = Expr::Call(Func::Norm, vec![dx, dy]);
+            Predicate { name: None, lhs, op, rhs: Expr::Num(c) }
+        });
+        prop_oneof![
+            (side(), op, side()).prop_map(|(lhs, op, rhs)| Predicate { name: None, lhs, op, rhs }),
+            near,
+        ]
     }
 
     proptest! {
