@@ -198,14 +198,14 @@ impl Automata {
             return true;
         }
         let mut changed = false;
-        for (i, node) in self.nodes.iter().enumerate() {
-            let q = from[i];
-            let mut letter = predicate_letters[i];
+        let automata = self.nodes.iter().zip(from).zip(to.iter_mut()).zip(predicate_letters);
+        for (i, (((node, &q), next), &letter)) in automata.enumerate() {
+            let mut letter = letter;
             for &run in &self.children[node.children.0 as usize..node.children.1 as usize] {
                 letter |= accepts.read(run);
             }
             let target = self.successor(node.first_state, q, letter);
-            to[i] = target;
+            *next = target;
             if target != q {
                 accepts.set(i, self.states[(node.first_state + target) as usize].accepting);
                 changed = true;
