@@ -613,15 +613,26 @@ impl<E: Env> Mdp<E> {
     }
 
     /// Makes the current row of `values` the environment's state's, filling it if need be.
+    #[inline(always)]
     fn evaluate_predicates(&mut self) {
+        let v = &mut self.values;
+        if !v.row_of.is_empty() {
+            let row = v.row_of[self.env.state_index()];
+            if row != NO_ROW {
+                v.row = row as usize;
+                return;
+            }
+        }
+        self.fill_row();
+    }
+
+    /// Evaluates the predicates into the row of the environment's state (a new row for a
+    /// state met for the first time).
+    fn fill_row(&mut self) {
         let v = &mut self.values;
         let (n, preds) = (self.order.len(), self.preds.len());
         if !v.row_of.is_empty() {
             let state = self.env.state_index();
-            if v.row_of[state] != NO_ROW {
-                v.row = v.row_of[state] as usize;
-                return;
-            }
             v.row = v.letters.len() / n;
             v.row_of[state] = v.row as u32;
             v.rho.resize(v.rho.len() + 2 * preds, 0.0);
@@ -648,6 +659,7 @@ impl<E: Env> Mdp<E> {
 
     /// Moves every automaton on the current state, from `previous` into `states`; returns
     /// whether any state changed.
+    #[inline(always)]
     fn move_automata(&mut self) -> bool {
         let n = self.order.len();
         let letters = &self.values.letters[self.values.row * n..(self.values.row + 1) * n];
@@ -775,13 +787,25 @@ impl<E: Env> Mdp<E> {
     }
 
     /// ρ at the current state of D^q of the (flat) root in state q.
+    #[inline(always)]
     fn flat_rho(&self, q: u32) -> (f64, Option<Literal>) {
         self.progress[q as usize].rho(self.rho(), self.settings.rho_max)
     }
 
     /// ρ at the current state of D^{q_C} for the automaton states before the move
     /// (`previous`) or now; guards are computed once per tuple and cached.
+    #[inline(always)]
     fn dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
+        let key = if previous { self.previous_key } else { self.key };
+        if let Some(g) = self.dense.table.get(key as usize).and_then(OnceLock::get) {
+            return g.rho(self.rho(), self.settings.rho_max);
+        }
+        self.first_dense_rho(previous)
+    }
+
+    /// [`dense_rho`](Self::dense_rho) where the guard may not be known yet, or where guards
+    /// are kept in a map.
+    fn first_dense_rho(&mut self, previous: bool) -> (f64, Option<Literal>) {
         let (states, key) =
             if previous { (&self.previous, self.previous_key) } else { (&self.states, self.key) };
         let g = if self.dense.table.is_empty() {
