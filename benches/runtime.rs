@@ -33,21 +33,10 @@ fn grid_mdp(flat: bool) -> Mdp<Grid> {
     Mdp::new(grid, &art, art.root.index(), Settings::default()).unwrap()
 }
 
-/// The grid with 40 one-cell regions: two sub-tasks, each to visit one of 20, and a root over
-/// both (as `tests/scale.rs` trains on); its automata read 40 predicates.
+/// The grid with 40 one-cell regions (`fixtures/specs/forty.tl`), whose automata read 40
+/// predicates; episodes start on the cells no region covers.
 fn forty_mdp(flat: bool) -> Mdp<Grid> {
-    let mut text = String::from("var x, y;\n");
-    let cells = (0..81).map(|c| (c % 9, c / 9)).filter(|(x, y)| (x + y) % 2 == 0).take(40);
-    for (i, (x, y)) in cells.enumerate() {
-        text.push_str(&format!("pred r{i} = abs(x - {x}) + abs(y - {y}) < 0.5;\n"));
-    }
-    let any =
-        |r: std::ops::Range<usize>| r.map(|i| format!("F r{i}")).collect::<Vec<_>>().join(" | ");
-    text.push_str(&format!("task a = {};\ntask b = {};\n", any(0..20), any(20..40)));
-    text.push_str("task main = F a & F b;\n");
-    let spec = tlc::load_spec(&Source::new("forty.tl", text.as_str()), &[]).unwrap();
-    let art =
-        Artifact::compile(&spec, &[], spec.root().unwrap(), flat, DEFAULT_MAX_STATES).unwrap();
+    let art = artifact("forty.tl", flat);
     let grid = Grid::new(9, |x, y| (x + y) as i64 % 2 == 1);
     Mdp::new(grid, &art, art.root.index(), Settings::default()).unwrap()
 }

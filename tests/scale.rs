@@ -132,30 +132,15 @@ proptest! {
 #[test]
 fn an_artifact_with_40_predicates_trains_on_the_grid() {
     // 40 one-cell regions, two sub-tasks over 20 each, a root over both
-    let mut spec = String::from("var x, y;\n");
-    let cells: Vec<(i32, i32)> =
-        (0..81).map(|c| (c % 9, c / 9)).filter(|(x, y)| (x + y) % 2 == 0).take(40).collect();
-    for (i, (x, y)) in cells.iter().enumerate() {
-        spec.push_str(&format!("pred r{i} = abs(x - {x}) + abs(y - {y}) < 0.5;\n"));
-    }
-    let any = |range: std::ops::Range<usize>| {
-        range.map(|i| format!("F r{i}")).collect::<Vec<_>>().join(" | ")
-    };
-    spec.push_str(&format!(
-        "task a = {};\ntask b = {};\ntask main = F a & F b;\n",
-        any(0..20),
-        any(20..40)
-    ));
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/specs/forty.tl");
     let dir = std::env::temp_dir().join(format!("tlc-scale-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("forty.tl");
-    std::fs::write(&path, spec).unwrap();
     let config = dir.join("small.toml");
     std::fs::write(&config, "[q]\nupdates = 3000\nlog_every = 1000\nepsilon_steps = 2000\n")
         .unwrap();
     for flat in [false, true] {
         let fsa = dir.join(if flat { "flat.json" } else { "hier.json" });
-        let mut compile = vec!["compile", path.to_str().unwrap(), "-o", fsa.to_str().unwrap()];
+        let mut compile = vec!["compile", path, "-o", fsa.to_str().unwrap()];
         if flat {
             compile.push("--flat");
         }

@@ -164,6 +164,13 @@ impl Automata {
         self.states[(self.nodes[i].first_state + q) as usize].accepting
     }
 
+    /// Sets flag i of `accepts` to whether automaton i accepts in `states[i]`.
+    pub fn acceptance(&self, states: &[u32], accepts: &mut Bits) {
+        for (i, &q) in states.iter().enumerate() {
+            accepts.set(i, self.is_accepting(i, q));
+        }
+    }
+
     /// The successor of state `q` of automaton `first_state`'s on `letter`.
     #[inline(always)]
     fn successor(&self, first_state: u32, q: u32, letter: u64) -> u32 {

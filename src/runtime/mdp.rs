@@ -191,29 +191,7 @@ impl DenseGuard {
     /// equals; `None` when no literal does. `signed` is a signed row of ρ.
     #[inline(always)]
     fn rho(&self, signed: &[f64], rho_max: f64) -> (f64, Option<Literal>) {
-        let Some((&first, rest)) = self.ends.split_first() else {
-            return (-rho_max, None);
-        };
         // selects, not branches: which literal is least changes from step to step
-        if self.singles {
-            let of = |l: u32| {
-                let r = signed[l as usize];
-                if r < rho_max {
-                    (r, l)
-                } else {
-                    (rho_max, NO_LITERAL)
-                }
-            };
-            let mut best = of(self.literals[0]);
-            for &l in &self.literals[1..] {
-                let (r, at) = of(l);
-                let more = r > best.0;
-                best.0 = if more { r } else { best.0 };
-                best.1 = if more { at } else { best.1 };
-            }
-            let literal = (best.1 != NO_LITERAL).then_some((PredId(best.1 / 2), best.1 % 2 == 0));
-            return (best.0, literal);
-        }
         let min_of = |literals: &[u32]| {
             let (mut min, mut at) = (rho_max, NO_LITERAL);
             for &l in literals {
@@ -224,18 +202,34 @@ impl DenseGuard {
             }
             (min, at)
         };
-        let mut best = min_of(&self.literals[..first as usize]);
-        let mut start = first as usize;
-        for &end in rest {
-            let (min, at) = min_of(&self.literals[start..end as usize]);
-            let more = min > best.0;
-            best.0 = if more { min } else { best.0 };
-            best.1 = if more { at } else { best.1 };
-            start = end as usize;
+        let best = if self.singles {
+            max_of(self.literals.iter().map(|l| min_of(std::slice::from_ref(l))))
+        } else {
+            let mut start = 0;
+            max_of(self.ends.iter().map(|&end| {
+                let cube = &self.literals[start..end as usize];
+                start = end as usize;
+                min_of(cube)
+            }))
+        };
+        match best {
+            None => (-rho_max, None),
+            Some((value, NO_LITERAL)) => (value, None),
+            Some((value, at)) => (value, Some((PredId(at / 2), at % 2 == 0))),
         }
-        let literal = (best.1 != NO_LITERAL).then_some((PredId(best.1 / 2), best.1 % 2 == 0));
-        (best.0, literal)
     }
+}
+
+/// The greatest of the cubes' (min, literal), the first of equals, by selects.
+#[inline(always)]
+fn max_of(mut cubes: impl Iterator<Item = (f64, u32)>) -> Option<(f64, u32)> {
+    let mut best = cubes.next()?;
+    for (min, at) in cubes {
+        let more = min > best.0;
+        best.0 = if more { min } else { best.0 };
+        best.1 = if more { at } else { best.1 };
+    }
+    Some(best)
 }
 
 /// The predicates' values as a step reads them, in rows: each predicate's robustness
@@ -501,9 +495,7 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
-        for (i, &q) in states.iter().enumerate() {
-            self.accepts.set(i, self.automata.is_accepting(i, q));
-        }
+        self.automata.acceptance(states, &mut self.accepts);
         self.key = self.tuple_key(states);
         self.update_failed();
         self.potential = self.phi().0;
@@ -682,9 +674,7 @@ impl<E: Env> Mdp<E> {
     fn restart(&mut self) -> StepEnd {
         self.steps = 0;
         self.previous.iter_mut().for_each(|s| *s = 0);
-        for i in 0..self.order.len() {
-            self.accepts.set(i, self.automata.is_accepting(i, 0));
-        }
+        self.automata.acceptance(&self.previous, &mut self.accepts);
         self.evaluate_predicates();
         self.move_automata();
         self.previous_key = 0;

@@ -8,7 +8,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use crate::logic::{verdict, ArithOp, CmpOp, Expr, Func, Predicate, VarId};
+use crate::logic::{arith, verdict, ArithOp, CmpOp, Expr, Func, Predicate, VarId};
 
 /// An expression over the observation.
 type Node = Arc<dyn Fn(&[f64]) -> f64 + Send + Sync>;
@@ -31,6 +31,12 @@ impl Difference {
     }
 }
 
+/// `norm(a, b)`, as [`Func::Norm`] computes it.
+#[inline(always)]
+fn norm(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
 /// A side of a comparison.
 #[derive(Clone)]
 enum Side {
@@ -47,10 +53,7 @@ impl Side {
     #[inline(always)]
     fn eval(&self, o: &[f64]) -> f64 {
         match self {
-            Side::Norm(a, b) => {
-                let (a, b) = (a.eval(o), b.eval(o));
-                (a * a + b * b).sqrt()
-            }
+            Side::Norm(a, b) => norm(a.eval(o), b.eval(o)),
             Side::Manhattan(a, b) => a.eval(o).abs() + b.eval(o).abs(),
             Side::Difference(d) => d.eval(o),
             Side::Num(v) => *v,
@@ -119,30 +122,12 @@ impl Program {
     pub fn run(&self, o: &[f64], mut out: impl FnMut(usize, bool, f64)) {
         for t in &self.near {
             let (dx, dy) = (o[t.x as usize] - o[t.a as usize], o[t.y as usize] - o[t.b as usize]);
-            let (holds, rho) = verdict(t.op, (dx * dx + dy * dy).sqrt(), t.c);
+            let (holds, rho) = verdict(t.op, norm(dx, dy), t.c);
             out(t.pred as usize, holds, rho);
         }
         for (pred, t) in &self.tests {
             let (holds, rho) = verdict(t.op, t.lhs.eval(o), t.rhs.eval(o));
             out(*pred as usize, holds, rho);
-        }
-    }
-}
-
-/// A compiled operand: an observation component and a number are kept apart so that the
-/// operation reading them reads them itself.
-enum Operand {
-    Obs(usize),
-    Num(f64),
-    Node(Node),
-}
-
-impl Operand {
-    fn into_node(self) -> Node {
-        match self {
-            Operand::Obs(k) => Arc::new(move |o| o[k]),
-            Operand::Num(v) => Arc::new(move |_| v),
-            Operand::Node(n) => n,
         }
     }
 }
@@ -172,7 +157,7 @@ impl Compiler<'_> {
             }
             e => self.difference(e).map(Side::Difference),
         };
-        shape.unwrap_or_else(|| Side::Node(self.operand(e).into_node()))
+        shape.unwrap_or_else(|| Side::Node(self.node(e)))
     }
 
     fn difference(&self, e: &Expr) -> Option<Difference> {
@@ -190,63 +175,27 @@ impl Compiler<'_> {
         })
     }
 
-    fn operand(&self, e: &Expr) -> Operand {
+    /// `e` as closures, one a node.
+    fn node(&self, e: &Expr) -> Node {
         match e {
-            Expr::Num(v) => Operand::Num(*v),
-            Expr::Var(v) => Operand::Obs(self.obs(*v)),
+            &Expr::Num(v) => Arc::new(move |_| v),
+            &Expr::Var(v) => {
+                let k = self.obs(v);
+                Arc::new(move |o| o[k])
+            }
             Expr::Neg(a) => {
-                let a = self.operand(a).into_node();
-                Operand::Node(Arc::new(move |o| -a(o)))
+                let a = self.node(a);
+                Arc::new(move |o| -a(o))
             }
             Expr::Binary(op, a, b) => {
-                let (a, b) = (self.operand(a), self.operand(b));
-                Operand::Node(match op {
-                    ArithOp::Add => binary(a, b, |x, y| x + y),
-                    ArithOp::Sub => binary(a, b, |x, y| x - y),
-                    ArithOp::Mul => binary(a, b, |x, y| x * y),
-                    ArithOp::Div => binary(a, b, |x, y| x / y),
-                })
+                let (op, a, b) = (*op, self.node(a), self.node(b));
+                Arc::new(move |o| arith(op, a(o), b(o)))
             }
             Expr::Call(f, args) => {
                 let f = *f;
-                let mut args: Vec<Node> =
-                    args.iter().map(|a| self.operand(a).into_node()).collect();
-                Operand::Node(match (f, args.len()) {
-                    (Func::Abs | Func::Sqrt, 1) => {
-                        let a = args.pop().expect("one argument");
-                        Arc::new(move |o| f.apply(std::iter::once(a(o))))
-                    }
-                    (Func::Norm, 2) => {
-                        let (b, a) = (args.pop().expect("two"), args.pop().expect("two"));
-                        Arc::new(move |o| {
-                            let (a, b) = (a(o), b(o));
-                            (a * a + b * b).sqrt()
-                        })
-                    }
-                    (_, 2) => {
-                        let (b, a) = (args.pop().expect("two"), args.pop().expect("two"));
-                        Arc::new(move |o| f.apply([a(o), b(o)].into_iter()))
-                    }
-                    _ => Arc::new(move |o| f.apply(args.iter().map(|a| a(o)))),
-                })
+                let args: Vec<Node> = args.iter().map(|a| self.node(a)).collect();
+                Arc::new(move |o| f.apply(args.iter().map(|a| a(o))))
             }
-        }
-    }
-}
-
-/// `a op b`, reading observation components and numbers in place.
-fn binary(a: Operand, b: Operand, op: impl Fn(f64, f64) -> f64 + Send + Sync + 'static) -> Node {
-    match (a, b) {
-        (Operand::Obs(i), Operand::Obs(j)) => Arc::new(move |o| op(o[i], o[j])),
-        (Operand::Obs(i), Operand::Num(v)) => Arc::new(move |o| op(o[i], v)),
-        (Operand::Num(v), Operand::Obs(j)) => Arc::new(move |o| op(v, o[j])),
-        (Operand::Node(a), Operand::Num(v)) => Arc::new(move |o| op(a(o), v)),
-        (Operand::Node(a), Operand::Obs(j)) => Arc::new(move |o| op(a(o), o[j])),
-        (Operand::Num(v), Operand::Node(b)) => Arc::new(move |o| op(v, b(o))),
-        (Operand::Obs(i), Operand::Node(b)) => Arc::new(move |o| op(o[i], b(o))),
-        (a, b) => {
-            let (a, b) = (a.into_node(), b.into_node());
-            Arc::new(move |o| op(a(o), b(o)))
         }
     }
 }
