@@ -31,7 +31,8 @@ pub trait Env {
 
     /// For an environment with finitely many states whose observation is a function of the
     /// state: how many there are. The augmented MDP then evaluates each predicate once per
-    /// state and remembers it.
+    /// state, and computes each step that leaves its automata where they were once per state
+    /// and automaton states, and remembers them.
     fn state_count(&self) -> Option<usize> {
         None
     }

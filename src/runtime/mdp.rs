@@ -77,6 +77,9 @@ const MAX_CACHED_VALUES: usize = 1 << 22;
 /// A row of [`Values`] not yet filled.
 const NO_ROW: u32 = u32::MAX;
 
+/// The most (row, automaton-state tuple) pairs whose staying steps are remembered.
+const MAX_STAYS: usize = 1 << 18;
+
 /// Which reward the MDP pays.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reward {
@@ -252,6 +255,35 @@ struct Values {
     holds: Bits,
 }
 
+/// What a step pays that leaves every automaton where it was, by the row it moves to and the
+/// automaton-state tuple: in an environment with finitely many states, the augmented MDP's
+/// transition is a function of the two, and most steps are such steps. The first step from a
+/// tuple into a row is computed in full and remembered; the rows first visited come first,
+/// up to [`MAX_STAYS`] pairs in all, and none when the environment's states are not counted.
+#[derive(Clone, Debug)]
+struct Stays {
+    /// The tuples, a row's stride in `steps`.
+    tuples: usize,
+    /// The rows remembered: those below it.
+    rows: usize,
+    steps: Vec<Stay>,
+}
+
+/// A step from a tuple into a row, as far as it is known.
+#[derive(Clone, Copy, Debug, Default)]
+struct Stay {
+    /// Whether the step is known and leaves every state as it was (only then the rest is
+    /// set).
+    stays: bool,
+    success: bool,
+    terminated: bool,
+    /// The root's state.
+    root: u32,
+    /// The paper's dense term, or Φ of the state reached (shaped rewards).
+    value: f64,
+    witness: Option<Literal>,
+}
+
 /// The dense guards D^{q_C} by automaton-state tuple, each computed the first time a tuple is
 /// met. They depend only on the artifact and the root, so the clones of an MDP share them.
 #[derive(Debug)]
@@ -289,6 +321,7 @@ pub struct Mdp<E: Env> {
     /// By position, whether that automaton accepts in its state.
     accepts: Bits,
     values: Values,
+    stays: Stays,
     hierarchical: bool,
     /// D^q of the root, by state (flat roots).
     progress: Vec<DenseGuard>,
@@ -372,6 +405,11 @@ impl<E: Env> Mdp<E> {
             row: 0,
             holds: Bits::new(preds),
         };
+        let stays = Stays {
+            tuples: tuples as usize,
+            rows: if values.row_of.is_empty() { 0 } else { MAX_STAYS / tuples as usize },
+            steps: Vec::new(),
+        };
         let automata = Automata::new(&tasks, &order, &position);
         let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
         let lowest_reward = if hierarchical { settings.w } else { 1.0 } * settings.rho_max;
@@ -407,6 +445,7 @@ impl<E: Env> Mdp<E> {
             accepts: Bits::new(n),
             automata,
             values,
+            stays,
             tasks,
             order,
             position,
@@ -629,6 +668,9 @@ impl<E: Env> Mdp<E> {
             v.row_of[state] = v.row as u32;
             v.rho.resize(v.rho.len() + 2 * preds, 0.0);
             v.letters.resize(v.letters.len() + n, 0);
+            if v.row < self.stays.rows {
+                self.stays.steps.resize((v.row + 1) * self.stays.tuples, Stay::default());
+            }
         }
         let rho_max = self.settings.rho_max;
         let signed = &mut v.rho[v.row * 2 * preds..(v.row + 1) * 2 * preds];
@@ -689,10 +731,62 @@ impl<E: Env> Mdp<E> {
 
     /// Applies an action and pays the reward.
     pub fn step(&mut self, action: &E::Action, rng: &mut StdRng) -> Transition {
-        std::mem::swap(&mut self.previous, &mut self.states);
-        self.previous_key = self.key;
         self.env.step(action, rng);
         self.steps += 1;
+        match self.remembered_stay() {
+            Some(t) => t,
+            None => self.move_and_pay(),
+        }
+    }
+
+    /// The step just taken, when it is a remembered [`Stay`].
+    #[inline(always)]
+    fn remembered_stay(&mut self) -> Option<Transition> {
+        if self.stays.rows == 0 {
+            return None;
+        }
+        let row = self.values.row_of[self.env.state_index()] as usize; // NO_ROW is past `rows`
+        if row >= self.stays.rows {
+            return None;
+        }
+        let stay = *self.stays.steps.get(row * self.stays.tuples + self.key as usize)?;
+        if !stay.stays {
+            return None;
+        }
+        self.values.row = row;
+        if self.previous_key != self.key {
+            self.previous.copy_from_slice(&self.states);
+            self.previous_key = self.key;
+        }
+        let (sparse, dense) = match self.settings.reward {
+            Reward::Paper => (0.0, stay.value),
+            Reward::Potential { gamma }
+            | Reward::Acceptance { gamma }
+            | Reward::Progress { gamma } => {
+                let dense = gamma * stay.value - self.potential;
+                self.potential = stay.value;
+                let paid =
+                    matches!(self.settings.reward, Reward::Acceptance { .. }) && stay.success;
+                (f64::from(u8::from(paid)), dense)
+            }
+        };
+        let truncated = !stay.terminated && self.steps >= self.settings.horizon;
+        Some(Transition {
+            reward: sparse + dense,
+            sparse,
+            dense,
+            end: StepEnd { terminated: stay.terminated, truncated },
+            success: stay.success,
+            root_edge: (stay.root, stay.root),
+            witness: stay.witness,
+        })
+    }
+
+    /// The step just taken, in full: the automata move on the state reached and the reward
+    /// is paid; remembered when it is a [`Stay`].
+    fn move_and_pay(&mut self) -> Transition {
+        std::mem::swap(&mut self.previous, &mut self.states);
+        self.previous_key = self.key;
         self.evaluate_predicates();
         // failure is a function of the states: unchanged states, unchanged flags
         if self.move_automata() {
@@ -734,6 +828,12 @@ impl<E: Env> Mdp<E> {
         let reward = sparse + dense;
         let terminated = success || (self.settings.end_on_trap && self.root_failed());
         let truncated = !terminated && self.steps >= self.settings.horizon;
+        if self.values.row < self.stays.rows {
+            let at = self.values.row * self.stays.tuples + self.previous_key as usize;
+            let value = if self.settings.reward == Reward::Paper { dense } else { self.potential };
+            let stays = self.key == self.previous_key;
+            self.stays.steps[at] = Stay { stays, success, terminated, root: q2, value, witness };
+        }
         Transition {
             reward,
             sparse,
@@ -964,7 +1064,9 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::automaton::Cube;
+    use crate::automaton::{Cube, DEFAULT_MAX_STATES};
+    use crate::runtime::grid::{Grid, ACTIONS};
+    use crate::span::Source;
 
     /// ρ of a guard as the paper defines it, written plainly: the max over cubes of the min
     /// over literals, the first of equals attaining it.
@@ -1012,5 +1114,126 @@ mod tests {
             prop_assert_eq!(value.to_bits(), want.to_bits());
             prop_assert_eq!(witness, want_witness);
         }
+    }
+
+    /// The grid with its states not counted, so that its MDP computes every step in full: no
+    /// remembered predicate values, no remembered steps.
+    #[derive(Clone)]
+    struct Uncounted(Grid);
+
+    impl Env for Uncounted {
+        type Action = usize;
+        fn observation_names(&self) -> &[String] {
+            self.0.observation_names()
+        }
+        fn observation(&self) -> &[f64] {
+            self.0.observation()
+        }
+        fn reset(&mut self, rng: &mut StdRng) {
+            self.0.reset(rng)
+        }
+        fn step(&mut self, action: &usize, rng: &mut StdRng) {
+            self.0.step(action, rng)
+        }
+    }
+
+    /// What a step shows of an MDP, floats by their bits.
+    fn seen<E: Env>(m: &mut Mdp<E>, t: Transition) -> String {
+        let mut guidance = Vec::new();
+        m.guidance(&mut guidance);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        format!(
+            "{:?} {:?} {:?} {:?} {:?} {:?}",
+            bits(&[t.reward, t.sparse, t.dense, m.potential]),
+            (t.end, t.success, t.root_edge, t.witness),
+            (m.automaton_states(), m.previous_automaton_states()),
+            (m.root_failed(), m.root_accepts()),
+            bits(&guidance),
+            m.env().observation(),
+        )
+    }
+
+    /// The steps a grid MDP remembers (the rows of a finite environment's states, and the
+    /// steps that leave every automaton where it was) pay exactly what the same steps computed
+    /// in full pay, flat and hierarchical, under every reward, through resets, set automaton
+    /// states and episodes stepped past their end.
+    #[test]
+    fn remembered_steps_are_the_computed_ones() {
+        use rand::{Rng, SeedableRng};
+        let header = "var x, y; const th = 1.5;
+            pred A = abs(x - 1) + abs(y - 1) < th; pred B = abs(x - 7) + abs(y - 7) < th;
+            pred C = abs(x - 1) + abs(y - 7) < th; pred D = abs(x - 7) + abs(y - 1) < th;
+            task phi1 = F A | F B; task phi2 = F (C & F D);";
+        let tasks = [
+            ("task main = F phi1 & F phi2;", false),
+            ("task main = F phi1 & F phi2;", true),
+            ("task mid = F phi1 & F phi2; task main = F mid;", false),
+            ("task main = !B U (A & F C);", false),
+            ("task safe = !B U A; task main = F safe & F phi2;", false),
+            ("task main = (F A & F (C & F D)) | F (C & X D);", true),
+        ];
+        let rewards = [
+            Reward::Paper,
+            Reward::Potential { gamma: 0.99 },
+            Reward::Acceptance { gamma: 0.9 },
+            Reward::Progress { gamma: 0.95 },
+        ];
+        let (mut remembered, mut moved) = (0, 0);
+        for (tasks, flat) in tasks {
+            let text = format!("{header}\n{tasks}");
+            let spec = crate::load_spec(&Source::new("grid.tl", text.as_str()), &[]).unwrap();
+            let root = spec.root().unwrap();
+            let art = Artifact::compile(&spec, &[], root, flat, DEFAULT_MAX_STATES).unwrap();
+            for reward in rewards {
+                for end_on_trap in [true, false] {
+                    let settings =
+                        Settings { reward, end_on_trap, horizon: 60, ..Settings::default() };
+                    let grid = Grid::new(9, |x, y| (x + y) as i64 % 3 != 0);
+                    let root = art.root.index();
+                    let mut counted = Mdp::new(grid.clone(), &art, root, settings).unwrap();
+                    let mut computed = Mdp::new(Uncounted(grid), &art, root, settings).unwrap();
+                    let sizes = counted.automaton_sizes();
+                    let (mut r1, mut r2) = (StdRng::seed_from_u64(7), StdRng::seed_from_u64(7));
+                    let mut choice = StdRng::seed_from_u64(11);
+                    counted.reset(&mut r1);
+                    computed.reset(&mut r2);
+                    for i in 0..2000 {
+                        let action = choice.gen_range(0..ACTIONS);
+                        let grid = counted.env();
+                        let (x, y) = grid.next_cell(grid.cell(), action);
+                        let row = counted.values.row_of[(y * 9 + x) as usize] as usize;
+                        let at = row.wrapping_mul(counted.stays.tuples) + counted.key as usize;
+                        let known = counted.stays.steps.get(at).is_some_and(|s| s.stays);
+                        let (a, b) =
+                            (counted.step(&action, &mut r1), computed.step(&action, &mut r2));
+                        let ended = a.end.terminated || a.end.truncated;
+                        remembered += usize::from(known);
+                        moved += usize::from(counted.states != counted.previous);
+                        let (a, b) = (seen(&mut counted, a), seen(&mut computed, b));
+                        assert_eq!(a, b, "{tasks}, flat {flat}, {settings:?}, step {i}");
+                        match choice.gen_range(0..100) {
+                            0..2 => {
+                                let states: Vec<u32> =
+                                    sizes.iter().map(|&n| choice.gen_range(0..n as u32)).collect();
+                                counted.set_automaton_states(&states);
+                                computed.set_automaton_states(&states);
+                            }
+                            2..4 => {
+                                let (x, y) = (choice.gen_range(0..9), choice.gen_range(0..9));
+                                counted.reset_with(|g| g.set_cell(x, y));
+                                computed.reset_with(|g| g.0.set_cell(x, y));
+                            }
+                            4..60 if ended => {
+                                counted.reset(&mut r1);
+                                computed.reset(&mut r2);
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+            }
+        }
+        // most steps stay, and are remembered once met
+        assert!(remembered > 50_000 && moved > 1000, "{remembered} remembered, {moved} moved");
     }
 }
