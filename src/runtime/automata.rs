@@ -37,6 +37,19 @@ struct Run {
     first: u32,
     bit: u32,
     len: u32,
+    /// How it is read, from the above (see [`Run::new`]).
+    word: u32,
+    shift: u32,
+    straddles: bool,
+    mask: u64,
+}
+
+impl Run {
+    fn new(first: u32, bit: u32, len: u32) -> Run {
+        let shift = first % 64;
+        let mask = if len == 64 { u64::MAX } else { (1 << len) - 1 };
+        Run { first, bit, len, word: first / 64, shift, straddles: shift + len > 64, mask }
+    }
 }
 
 /// Flags by index, bit i of word i / 64 flag i.
@@ -68,6 +81,14 @@ impl Bits {
         self.0[i / 64] |= u64::from(on) << (i % 64);
     }
 
+    /// Turns on the flags of word `word` (flags 64·word…) that `bits` has on.
+    #[inline]
+    pub fn or_word(&mut self, word: usize, bits: u64) {
+        if let Some(w) = self.0.get_mut(word) {
+            *w |= bits;
+        }
+    }
+
     /// Turns every flag off.
     #[inline]
     pub fn clear(&mut self) {
@@ -80,21 +101,22 @@ impl Bits {
     /// The flags of `run`, in place in a letter.
     #[inline]
     fn read(&self, run: Run) -> u64 {
-        let (word, shift) = ((run.first / 64) as usize, run.first % 64);
-        let mut bits = self.0[word] >> shift;
-        if shift + run.len > 64 {
-            bits |= self.0[word + 1] << (64 - shift);
+        let word = run.word as usize;
+        let mut bits = self.0[word] >> run.shift;
+        if run.straddles {
+            bits |= self.0[word + 1] << (64 - run.shift);
         }
-        let mask = if run.len == 64 { u64::MAX } else { (1 << run.len) - 1 };
-        (bits & mask) << run.bit
+        (bits & run.mask) << run.bit
     }
 }
 
 /// Appends flag `first` at letter bit `bit` to the runs since `since`, extending the last.
 fn extend(runs: &mut Vec<Run>, since: usize, first: u32, bit: u32) {
     match runs[since..].last_mut() {
-        Some(r) if r.first + r.len == first && r.bit + r.len == bit => r.len += 1,
-        _ => runs.push(Run { first, bit, len: 1 }),
+        Some(r) if r.first + r.len == first && r.bit + r.len == bit => {
+            *r = Run::new(r.first, r.bit, r.len + 1)
+        }
+        _ => runs.push(Run::new(first, bit, 1)),
     }
 }
 
@@ -150,8 +172,13 @@ impl Automata {
 
     /// Each automaton's letter over its predicate atoms (its task atoms' bits 0), by position,
     /// from the predicates' verdicts.
-    #[inline]
+    #[inline(always)]
     pub fn predicate_letters(&self, holds: &Bits, out: &mut [u64]) {
+        if let ([letter], [run]) = (&mut *out, self.preds.as_slice()) {
+            // one automaton over one run of predicates (a flat task over consecutive ones)
+            *letter = holds.read(*run);
+            return;
+        }
         for (node, letter) in self.nodes.iter().zip(out) {
             let runs = &self.preds[node.preds.0 as usize..node.preds.1 as usize];
             *letter = runs.iter().fold(0, |l, &run| l | holds.read(run));
@@ -246,7 +273,7 @@ mod tests {
                 bits.set(i, f);
                 prop_assert_eq!(bits.get(i), f);
             }
-            let run = Run { first: first as u32, bit, len };
+            let run = Run::new(first as u32, bit, len);
             let want = (0..len).fold(0u64, |l, k| l | u64::from(flags[first + k as usize]) << (bit + k));
             prop_assert_eq!(bits.read(run), want);
         }

@@ -331,6 +331,10 @@ pub struct Mdp<E: Env> {
     dense_seen: FxHashMap<u64, Arc<DenseGuard>>,
     /// The number of states of each automaton, in `order`.
     radix: Vec<u64>,
+    /// Whether the automata stayed in `states` on the letters `settled_on` (by automaton),
+    /// with `previous` the same states: then they stay there on those letters again.
+    settled: bool,
+    settled_on: Vec<u64>,
     /// The mixed-radix indices of `states` and `previous`.
     key: u64,
     previous_key: u64,
@@ -451,6 +455,8 @@ impl<E: Env> Mdp<E> {
             position,
             states: vec![0; n],
             previous: vec![0; n],
+            settled: false,
+            settled_on: vec![0; n],
             hierarchical,
             dense: Arc::new(DenseGuards {
                 table: if tuples <= MAX_DENSE_TABLE {
@@ -534,6 +540,7 @@ impl<E: Env> Mdp<E> {
     /// Φ is recomputed for the new states.
     pub fn set_automaton_states(&mut self, states: &[u32]) {
         self.states.copy_from_slice(states);
+        self.settled = false;
         self.automata.acceptance(states, &mut self.accepts);
         self.key = self.tuple_key(states);
         self.update_failed();
@@ -653,35 +660,46 @@ impl<E: Env> Mdp<E> {
                 v.row = row as usize;
                 return;
             }
+            self.add_row();
         }
         self.fill_row();
     }
 
-    /// Evaluates the predicates into the row of the environment's state (a new row for a
-    /// state met for the first time).
+    /// Makes a new row the current one, the environment's state's, met for the first time.
+    #[cold]
+    fn add_row(&mut self) {
+        let v = &mut self.values;
+        let (n, preds) = (self.order.len(), self.preds.len());
+        let state = self.env.state_index();
+        v.row = v.letters.len() / n;
+        v.row_of[state] = v.row as u32;
+        v.rho.resize(v.rho.len() + 2 * preds, 0.0);
+        v.letters.resize(v.letters.len() + n, 0);
+        if v.row < self.stays.rows {
+            self.stays.steps.resize((v.row + 1) * self.stays.tuples, Stay::default());
+        }
+    }
+
+    /// Evaluates the predicates into the current row.
+    #[inline(always)]
     fn fill_row(&mut self) {
         let v = &mut self.values;
         let (n, preds) = (self.order.len(), self.preds.len());
-        if !v.row_of.is_empty() {
-            let state = self.env.state_index();
-            v.row = v.letters.len() / n;
-            v.row_of[state] = v.row as u32;
-            v.rho.resize(v.rho.len() + 2 * preds, 0.0);
-            v.letters.resize(v.letters.len() + n, 0);
-            if v.row < self.stays.rows {
-                self.stays.steps.resize((v.row + 1) * self.stays.tuples, Stay::default());
-            }
-        }
         let rho_max = self.settings.rho_max;
         let signed = &mut v.rho[v.row * 2 * preds..(v.row + 1) * 2 * preds];
         let holds = &mut v.holds;
         holds.clear();
+        let mut first = 0; // the first 64 verdicts, in a register
         v.program.run(self.env.observation(), |p, h, r| {
-            holds.or(p, h);
+            match p {
+                0..64 => first |= u64::from(h) << p,
+                _ => holds.or(p, h),
+            }
             let r = r.clamp(-rho_max, rho_max);
-            signed[2 * p] = r;
-            signed[2 * p + 1] = -r;
+            let pair = &mut signed[2 * p..2 * p + 2];
+            (pair[0], pair[1]) = (r, -r);
         });
+        holds.or_word(0, first);
         self.automata.predicate_letters(holds, &mut v.letters[v.row * n..(v.row + 1) * n]);
     }
 
@@ -697,7 +715,16 @@ impl<E: Env> Mdp<E> {
     fn move_automata(&mut self) -> bool {
         let n = self.order.len();
         let letters = &self.values.letters[self.values.row * n..(self.values.row + 1) * n];
-        self.automata.step(&self.previous, &mut self.states, &mut self.accepts, letters)
+        if self.settled && letters.iter().zip(&self.settled_on).all(|(a, b)| a == b) {
+            return false; // `previous` is `states`, which stay on these letters
+        }
+        let changed =
+            self.automata.step(&self.previous, &mut self.states, &mut self.accepts, letters);
+        self.settled = !changed;
+        if !changed {
+            self.settled_on.copy_from_slice(letters);
+        }
+        changed
     }
 
     /// Starts an episode: the environment resets and every automaton reads s_0.
@@ -716,6 +743,7 @@ impl<E: Env> Mdp<E> {
     fn restart(&mut self) -> StepEnd {
         self.steps = 0;
         self.previous.iter_mut().for_each(|s| *s = 0);
+        self.settled = false;
         self.automata.acceptance(&self.previous, &mut self.accepts);
         self.evaluate_predicates();
         self.move_automata();
@@ -1065,6 +1093,7 @@ mod tests {
 
     use super::*;
     use crate::automaton::{Cube, DEFAULT_MAX_STATES};
+    use crate::logic::VarId;
     use crate::runtime::grid::{Grid, ACTIONS};
     use crate::span::Source;
 
@@ -1153,10 +1182,37 @@ mod tests {
         )
     }
 
+    /// Moves the automata `order` of `tasks` from states `q` one at a time (children first),
+    /// each by [`Automaton::step`], on the predicates of `art` at `obs`.
+    fn advance(
+        art: &Artifact,
+        tasks: &[TaskAutomaton],
+        order: &[usize],
+        q: &mut [u32],
+        obs: &[f64],
+    ) {
+        let x_or_y = |v: VarId| usize::from(art.vars[v.index()] == "y");
+        for (i, &t) in order.iter().enumerate() {
+            let task = &tasks[t];
+            let letter = task.atoms.iter().enumerate().fold(0u64, |letter, (bit, atom)| {
+                let on = match *atom {
+                    Atom::Pred(p) => art.preds[p.index()].eval(&|v| obs[x_or_y(v)]).0,
+                    Atom::Task(c) => {
+                        let j = order.iter().position(|&o| o == c.index()).unwrap();
+                        tasks[c.index()].automaton.is_accepting(q[j])
+                    }
+                };
+                letter | u64::from(on) << bit
+            });
+            q[i] = task.automaton.step(q[i], letter);
+        }
+    }
+
     /// The steps a grid MDP remembers (the rows of a finite environment's states, and the
     /// steps that leave every automaton where it was) pay exactly what the same steps computed
     /// in full pay, flat and hierarchical, under every reward, through resets, set automaton
-    /// states and episodes stepped past their end.
+    /// states and episodes stepped past their end; and both move each automaton as its own
+    /// step does.
     #[test]
     fn remembered_steps_are_the_computed_ones() {
         use rand::{Rng, SeedableRng};
@@ -1184,6 +1240,7 @@ mod tests {
             let spec = crate::load_spec(&Source::new("grid.tl", text.as_str()), &[]).unwrap();
             let root = spec.root().unwrap();
             let art = Artifact::compile(&spec, &[], root, flat, DEFAULT_MAX_STATES).unwrap();
+            let automata = art.automata();
             for reward in rewards {
                 for end_on_trap in [true, false] {
                     let settings =
@@ -1195,8 +1252,15 @@ mod tests {
                     let sizes = counted.automaton_sizes();
                     let (mut r1, mut r2) = (StdRng::seed_from_u64(7), StdRng::seed_from_u64(7));
                     let mut choice = StdRng::seed_from_u64(11);
+                    let order = counted.task_ids().to_vec();
+                    let mut reference = vec![0; order.len()];
+                    let restart = |reference: &mut Vec<u32>, m: &Mdp<Grid>| {
+                        reference.iter_mut().for_each(|q| *q = 0);
+                        advance(&art, &automata, &order, reference, m.env().observation());
+                    };
                     counted.reset(&mut r1);
                     computed.reset(&mut r2);
+                    restart(&mut reference, &counted);
                     for i in 0..2000 {
                         let action = choice.gen_range(0..ACTIONS);
                         let grid = counted.env();
@@ -1209,6 +1273,9 @@ mod tests {
                         let ended = a.end.terminated || a.end.truncated;
                         remembered += usize::from(known);
                         moved += usize::from(counted.states != counted.previous);
+                        let obs = counted.env().observation();
+                        advance(&art, &automata, &order, &mut reference, obs);
+                        assert_eq!(counted.automaton_states(), reference, "{tasks}, step {i}");
                         let (a, b) = (seen(&mut counted, a), seen(&mut computed, b));
                         assert_eq!(a, b, "{tasks}, flat {flat}, {settings:?}, step {i}");
                         match choice.gen_range(0..100) {
@@ -1217,15 +1284,18 @@ mod tests {
                                     sizes.iter().map(|&n| choice.gen_range(0..n as u32)).collect();
                                 counted.set_automaton_states(&states);
                                 computed.set_automaton_states(&states);
+                                reference = states;
                             }
                             2..4 => {
                                 let (x, y) = (choice.gen_range(0..9), choice.gen_range(0..9));
                                 counted.reset_with(|g| g.set_cell(x, y));
                                 computed.reset_with(|g| g.0.set_cell(x, y));
+                                restart(&mut reference, &counted);
                             }
                             4..60 if ended => {
                                 counted.reset(&mut r1);
                                 computed.reset(&mut r2);
+                                restart(&mut reference, &counted);
                             }
                             _ => {}
                         }

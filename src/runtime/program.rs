@@ -72,7 +72,7 @@ struct Test {
 
 /// `norm(o[x] - o[a], o[y] - o[b]) op c`: the distance of a point to a point that moves
 /// (a region's centre in the observation), the particle task's predicates; evaluated in a
-/// loop of their own, with nothing to choose between.
+/// loop of their own for each `op`, with nothing to choose between.
 #[derive(Clone, Copy, Debug)]
 struct Near {
     pred: u32,
@@ -80,21 +80,42 @@ struct Near {
     a: u32,
     y: u32,
     b: u32,
-    op: CmpOp,
     c: f64,
+}
+
+/// The comparisons in the order of [`Program::near`].
+const OPS: [CmpOp; 4] = [CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge];
+
+/// Evaluates `group`, whose comparison is `op`, on `o`, which has every component the
+/// group reads.
+#[inline(always)]
+fn run_near(group: &[Near], op: CmpOp, o: &[f64], out: &mut impl FnMut(usize, bool, f64)) {
+    for t in group {
+        debug_assert!([t.x, t.a, t.y, t.b].iter().all(|&k| (k as usize) < o.len()));
+        // SAFETY: `Program::run` checked that `o` is longer than every component a `Near`
+        // reads (`Program::reads`)
+        let at = |k: u32| unsafe { *o.get_unchecked(k as usize) };
+        let (dx, dy) = (at(t.x) - at(t.a), at(t.y) - at(t.b));
+        let (holds, rho) = verdict(op, norm(dx, dy), t.c);
+        out(t.pred as usize, holds, rho);
+    }
 }
 
 /// Every predicate of an MDP, compiled.
 #[derive(Clone)]
 pub struct Program {
-    near: Vec<Near>,
+    /// By comparison, in the order of [`OPS`].
+    near: [Vec<Near>; 4],
+    /// One more than the greatest component a `Near` reads (0 when there is none).
+    reads: usize,
     /// The others, with their predicate's index.
     tests: Vec<(u32, Test)>,
 }
 
 impl fmt::Debug for Program {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Program({} + {} predicates)", self.near.len(), self.tests.len())
+        let near: usize = self.near.iter().map(Vec::len).sum();
+        write!(f, "Program({near} + {} predicates)", self.tests.len())
     }
 }
 
@@ -102,13 +123,16 @@ impl Program {
     /// The program of `preds`, whose var i is observation component `var_obs[i]`.
     pub fn new(preds: &[Predicate], var_obs: &[usize]) -> Program {
         let compiler = Compiler { var_obs };
-        let mut program = Program { near: Vec::new(), tests: Vec::new() };
+        let mut program = Program { near: Default::default(), reads: 0, tests: Vec::new() };
         for (i, p) in preds.iter().enumerate() {
             let (pred, op) = (i as u32, p.op);
             match (compiler.side(&p.lhs), compiler.side(&p.rhs)) {
                 (Side::Norm(Difference::Obs(x, a), Difference::Obs(y, b)), Side::Num(c)) => {
                     let [x, a, y, b] = [x, a, y, b].map(|k| k as u32);
-                    program.near.push(Near { pred, x, a, y, b, op, c });
+                    let group = OPS.iter().position(|&o| o == op).expect("every comparison");
+                    program.reads =
+                        program.reads.max(1 + [x, a, y, b].into_iter().max().unwrap_or(0) as usize);
+                    program.near[group].push(Near { pred, x, a, y, b, c });
                 }
                 (lhs, rhs) => program.tests.push((pred, Test { lhs, op, rhs })),
             }
@@ -120,11 +144,13 @@ impl Program {
     /// (unbounded) robustness (in no fixed order).
     #[inline(always)]
     pub fn run(&self, o: &[f64], mut out: impl FnMut(usize, bool, f64)) {
-        for t in &self.near {
-            let (dx, dy) = (o[t.x as usize] - o[t.a as usize], o[t.y as usize] - o[t.b as usize]);
-            let (holds, rho) = verdict(t.op, norm(dx, dy), t.c);
-            out(t.pred as usize, holds, rho);
-        }
+        assert!(o.len() >= self.reads, "the observation lacks components the predicates read");
+        // the comparison a constant in each loop
+        let [lt, le, gt, ge] = &self.near;
+        run_near(lt, CmpOp::Lt, o, &mut out);
+        run_near(le, CmpOp::Le, o, &mut out);
+        run_near(gt, CmpOp::Gt, o, &mut out);
+        run_near(ge, CmpOp::Ge, o, &mut out);
         for (pred, t) in &self.tests {
             let (holds, rho) = verdict(t.op, t.lhs.eval(o), t.rhs.eval(o));
             out(*pred as usize, holds, rho);
