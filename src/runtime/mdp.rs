@@ -875,6 +875,7 @@ impl<E: Env> Mdp<E> {
 
     /// Φ of the current state: w·ρ(s, D) from the current automaton states, 0 once the root
     /// accepts.
+    #[inline(always)]
     fn phi(&mut self) -> (f64, Option<Literal>) {
         if self.root_accepts() {
             return (0.0, None);
