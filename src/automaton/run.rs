@@ -31,6 +31,16 @@ impl<'a> Monitor<'a> {
         self.states.iter_mut().for_each(|s| *s = 0);
     }
 
+    /// The automaton states, one per task, children before parents, the monitored task last.
+    pub fn states(&self) -> &[u32] {
+        &self.states
+    }
+
+    /// Sets the automaton states, in the order of [`states`](Self::states).
+    pub fn set_states(&mut self, states: &[u32]) {
+        self.states.copy_from_slice(states);
+    }
+
     /// Reads one state of the trajectory, given the truth of each predicate in it; returns
     /// whether the monitored task's automaton accepts now.
     pub fn step(&mut self, pred: impl Fn(PredId) -> bool) -> bool {

@@ -255,30 +255,30 @@ struct Values {
     holds: Bits,
 }
 
-/// What a step pays that leaves every automaton where it was, by the row it moves to and the
+/// The steps that leave every automaton where it was, by the row they move to and the
 /// automaton-state tuple: in an environment with finitely many states, the augmented MDP's
 /// transition is a function of the two, and most steps are such steps. The first step from a
-/// tuple into a row is computed in full and remembered; the rows first visited come first,
-/// up to [`MAX_STAYS`] pairs in all, and none when the environment's states are not counted.
+/// tuple into a row is computed in full and its [`Outcome`] remembered; the rows first visited
+/// come first, up to [`MAX_STAYS`] pairs in all, and none when the environment's states are
+/// not counted.
 #[derive(Clone, Debug)]
 struct Stays {
     /// The tuples, a row's stride in `steps`.
     tuples: usize,
     /// The rows remembered: those below it.
     rows: usize,
-    steps: Vec<Stay>,
+    /// `None` while unknown, and for a step that moves an automaton.
+    steps: Vec<Option<Outcome>>,
 }
 
-/// A step from a tuple into a row, as far as it is known.
-#[derive(Clone, Copy, Debug, Default)]
-struct Stay {
-    /// Whether the step is known and leaves every state as it was (only then the rest is
-    /// set).
-    stays: bool,
+/// What a step gives, before the reward is paid from it ([`Mdp::pay`]).
+#[derive(Clone, Copy, Debug)]
+struct Outcome {
+    /// Whether the root left its state for another non-trap one.
+    left: bool,
     success: bool,
     terminated: bool,
-    /// The root's state.
-    root: u32,
+    root_edge: (u32, u32),
     /// The paper's dense term, or Φ of the state reached (shaped rewards).
     value: f64,
     witness: Option<Literal>,
@@ -676,7 +676,7 @@ impl<E: Env> Mdp<E> {
         v.rho.resize(v.rho.len() + 2 * preds, 0.0);
         v.letters.resize(v.letters.len() + n, 0);
         if v.row < self.stays.rows {
-            self.stays.steps.resize((v.row + 1) * self.stays.tuples, Stay::default());
+            self.stays.steps.resize((v.row + 1) * self.stays.tuples, None);
         }
     }
 
@@ -767,7 +767,7 @@ impl<E: Env> Mdp<E> {
         }
     }
 
-    /// The step just taken, when it is a remembered [`Stay`].
+    /// The step just taken, when it is a remembered stay ([`Stays`]).
     #[inline(always)]
     fn remembered_stay(&mut self) -> Option<Transition> {
         if self.stays.rows == 0 {
@@ -777,41 +777,17 @@ impl<E: Env> Mdp<E> {
         if row >= self.stays.rows {
             return None;
         }
-        let stay = *self.stays.steps.get(row * self.stays.tuples + self.key as usize)?;
-        if !stay.stays {
-            return None;
-        }
+        let stay = (*self.stays.steps.get(row * self.stays.tuples + self.key as usize)?)?;
         self.values.row = row;
         if self.previous_key != self.key {
             self.previous.copy_from_slice(&self.states);
             self.previous_key = self.key;
         }
-        let (sparse, dense) = match self.settings.reward {
-            Reward::Paper => (0.0, stay.value),
-            Reward::Potential { gamma }
-            | Reward::Acceptance { gamma }
-            | Reward::Progress { gamma } => {
-                let dense = gamma * stay.value - self.potential;
-                self.potential = stay.value;
-                let paid =
-                    matches!(self.settings.reward, Reward::Acceptance { .. }) && stay.success;
-                (f64::from(u8::from(paid)), dense)
-            }
-        };
-        let truncated = !stay.terminated && self.steps >= self.settings.horizon;
-        Some(Transition {
-            reward: sparse + dense,
-            sparse,
-            dense,
-            end: StepEnd { terminated: stay.terminated, truncated },
-            success: stay.success,
-            root_edge: (stay.root, stay.root),
-            witness: stay.witness,
-        })
+        Some(self.pay(stay))
     }
 
     /// The step just taken, in full: the automata move on the state reached and the reward
-    /// is paid; remembered when it is a [`Stay`].
+    /// is paid; remembered when it is a stay.
     fn move_and_pay(&mut self) -> Transition {
         std::mem::swap(&mut self.previous, &mut self.states);
         self.previous_key = self.key;
@@ -827,13 +803,7 @@ impl<E: Env> Mdp<E> {
         // leaving for a state from which the root can no longer accept is no progress
         let left = q2 != q && root.trap() != Some(q2) && !self.root_failed();
         let success = self.root_accepts();
-        let sparse = match self.settings.reward {
-            Reward::Paper if !self.hierarchical => false,
-            Reward::Acceptance { .. } => success,
-            _ => left,
-        };
-        let sparse = f64::from(u8::from(sparse));
-        let (dense, witness) = match self.settings.reward {
+        let (value, witness) = match self.settings.reward {
             // equation 7 is ρ itself; equation 11 weighs it by w
             Reward::Paper if self.root_failed() => {
                 let r =
@@ -844,32 +814,47 @@ impl<E: Env> Mdp<E> {
                 let (rho, lit) = self.dense_term(true);
                 (if self.hierarchical { self.settings.w * rho } else { rho }, lit)
             }
+            Reward::Potential { .. } | Reward::Acceptance { .. } | Reward::Progress { .. } => {
+                self.phi()
+            }
+        };
+        let terminated = success || (self.settings.end_on_trap && self.root_failed());
+        let outcome = Outcome { left, success, terminated, root_edge: (q, q2), value, witness };
+        if self.values.row < self.stays.rows {
+            let at = self.values.row * self.stays.tuples + self.previous_key as usize;
+            self.stays.steps[at] = (self.key == self.previous_key).then_some(outcome);
+        }
+        self.pay(outcome)
+    }
+
+    /// The reward of a step that gave `outcome`.
+    #[inline(always)]
+    fn pay(&mut self, outcome: Outcome) -> Transition {
+        let sparse = match self.settings.reward {
+            Reward::Paper if !self.hierarchical => false,
+            Reward::Acceptance { .. } => outcome.success,
+            _ => outcome.left,
+        };
+        let sparse = f64::from(u8::from(sparse));
+        let dense = match self.settings.reward {
+            Reward::Paper => outcome.value,
             Reward::Potential { gamma }
             | Reward::Acceptance { gamma }
             | Reward::Progress { gamma } => {
-                let (next, lit) = self.phi();
-                let dense = gamma * next - self.potential;
-                self.potential = next;
-                (dense, lit)
+                let dense = gamma * outcome.value - self.potential;
+                self.potential = outcome.value;
+                dense
             }
         };
-        let reward = sparse + dense;
-        let terminated = success || (self.settings.end_on_trap && self.root_failed());
-        let truncated = !terminated && self.steps >= self.settings.horizon;
-        if self.values.row < self.stays.rows {
-            let at = self.values.row * self.stays.tuples + self.previous_key as usize;
-            let value = if self.settings.reward == Reward::Paper { dense } else { self.potential };
-            let stays = self.key == self.previous_key;
-            self.stays.steps[at] = Stay { stays, success, terminated, root: q2, value, witness };
-        }
+        let truncated = !outcome.terminated && self.steps >= self.settings.horizon;
         Transition {
-            reward,
+            reward: sparse + dense,
             sparse,
             dense,
-            end: StepEnd { terminated, truncated },
-            success,
-            root_edge: (q, q2),
-            witness,
+            end: StepEnd { terminated: outcome.terminated, truncated },
+            success: outcome.success,
+            root_edge: outcome.root_edge,
+            witness: outcome.witness,
         }
     }
 
@@ -1093,7 +1078,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::automaton::{Cube, DEFAULT_MAX_STATES};
+    use crate::automaton::{Cube, Monitor, DEFAULT_MAX_STATES};
     use crate::logic::VarId;
     use crate::runtime::grid::{Grid, ACTIONS};
     use crate::span::Source;
@@ -1183,37 +1168,11 @@ mod tests {
         )
     }
 
-    /// Moves the automata `order` of `tasks` from states `q` one at a time (children first),
-    /// each by [`Automaton::step`], on the predicates of `art` at `obs`.
-    fn advance(
-        art: &Artifact,
-        tasks: &[TaskAutomaton],
-        order: &[usize],
-        q: &mut [u32],
-        obs: &[f64],
-    ) {
-        let x_or_y = |v: VarId| usize::from(art.vars[v.index()] == "y");
-        for (i, &t) in order.iter().enumerate() {
-            let task = &tasks[t];
-            let letter = task.atoms.iter().enumerate().fold(0u64, |letter, (bit, atom)| {
-                let on = match *atom {
-                    Atom::Pred(p) => art.preds[p.index()].eval(&|v| obs[x_or_y(v)]).0,
-                    Atom::Task(c) => {
-                        let j = order.iter().position(|&o| o == c.index()).unwrap();
-                        tasks[c.index()].automaton.is_accepting(q[j])
-                    }
-                };
-                letter | u64::from(on) << bit
-            });
-            q[i] = task.automaton.step(q[i], letter);
-        }
-    }
-
     /// The steps a grid MDP remembers (the rows of a finite environment's states, and the
     /// steps that leave every automaton where it was) pay exactly what the same steps computed
     /// in full pay, flat and hierarchical, under every reward, through resets, set automaton
-    /// states and episodes stepped past their end; and both move each automaton as its own
-    /// step does.
+    /// states and episodes stepped past their end; and both move the automata as the
+    /// [`Monitor`] does.
     #[test]
     fn remembered_steps_are_the_computed_ones() {
         use rand::{Rng, SeedableRng};
@@ -1242,6 +1201,11 @@ mod tests {
             let root = spec.root().unwrap();
             let art = Artifact::compile(&spec, &[], root, flat, DEFAULT_MAX_STATES).unwrap();
             let automata = art.automata();
+            // each automaton moved one at a time by its own step, on the predicates at `obs`
+            let monitor_step = |monitor: &mut Monitor, obs: &[f64]| {
+                let x_or_y = |v: VarId| usize::from(art.vars[v.index()] == "y");
+                monitor.step(|p| art.preds[p.index()].eval(&|v| obs[x_or_y(v)]).0);
+            };
             for reward in rewards {
                 for end_on_trap in [true, false] {
                     let settings =
@@ -1253,30 +1217,28 @@ mod tests {
                     let sizes = counted.automaton_sizes();
                     let (mut r1, mut r2) = (StdRng::seed_from_u64(7), StdRng::seed_from_u64(7));
                     let mut choice = StdRng::seed_from_u64(11);
-                    let order = counted.task_ids().to_vec();
-                    let mut reference = vec![0; order.len()];
-                    let restart = |reference: &mut Vec<u32>, m: &Mdp<Grid>| {
-                        reference.iter_mut().for_each(|q| *q = 0);
-                        advance(&art, &automata, &order, reference, m.env().observation());
+                    let mut monitor = Monitor::new(&automata, root);
+                    let restart = |monitor: &mut Monitor, m: &Mdp<Grid>| {
+                        monitor.reset();
+                        monitor_step(monitor, m.env().observation());
                     };
                     counted.reset(&mut r1);
                     computed.reset(&mut r2);
-                    restart(&mut reference, &counted);
+                    restart(&mut monitor, &counted);
                     for i in 0..2000 {
                         let action = choice.gen_range(0..ACTIONS);
                         let grid = counted.env();
                         let (x, y) = grid.next_cell(grid.cell(), action);
                         let row = counted.values.row_of[(y * 9 + x) as usize] as usize;
                         let at = row.wrapping_mul(counted.stays.tuples) + counted.key as usize;
-                        let known = counted.stays.steps.get(at).is_some_and(|s| s.stays);
+                        let known = counted.stays.steps.get(at).is_some_and(Option::is_some);
                         let (a, b) =
                             (counted.step(&action, &mut r1), computed.step(&action, &mut r2));
                         let ended = a.end.terminated || a.end.truncated;
                         remembered += usize::from(known);
                         moved += usize::from(counted.states != counted.previous);
-                        let obs = counted.env().observation();
-                        advance(&art, &automata, &order, &mut reference, obs);
-                        assert_eq!(counted.automaton_states(), reference, "{tasks}, step {i}");
+                        monitor_step(&mut monitor, counted.env().observation());
+                        assert_eq!(counted.automaton_states(), monitor.states(), "{tasks}, {i}");
                         let (a, b) = (seen(&mut counted, a), seen(&mut computed, b));
                         assert_eq!(a, b, "{tasks}, flat {flat}, {settings:?}, step {i}");
                         match choice.gen_range(0..100) {
@@ -1285,18 +1247,18 @@ mod tests {
                                     sizes.iter().map(|&n| choice.gen_range(0..n as u32)).collect();
                                 counted.set_automaton_states(&states);
                                 computed.set_automaton_states(&states);
-                                reference = states;
+                                monitor.set_states(&states);
                             }
                             2..4 => {
                                 let (x, y) = (choice.gen_range(0..9), choice.gen_range(0..9));
                                 counted.reset_with(|g| g.set_cell(x, y));
                                 computed.reset_with(|g| g.0.set_cell(x, y));
-                                restart(&mut reference, &counted);
+                                restart(&mut monitor, &counted);
                             }
                             4..60 if ended => {
                                 counted.reset(&mut r1);
                                 computed.reset(&mut r2);
-                                restart(&mut reference, &counted);
+                                restart(&mut monitor, &counted);
                             }
                             _ => {}
                         }

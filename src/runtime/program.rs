@@ -147,10 +147,11 @@ impl Program {
         assert!(o.len() >= self.reads, "the observation lacks components the predicates read");
         // the comparison a constant in each loop
         let [lt, le, gt, ge] = &self.near;
-        run_near(lt, CmpOp::Lt, o, &mut out);
-        run_near(le, CmpOp::Le, o, &mut out);
-        run_near(gt, CmpOp::Gt, o, &mut out);
-        run_near(ge, CmpOp::Ge, o, &mut out);
+        let [op_lt, op_le, op_gt, op_ge] = OPS;
+        run_near(lt, op_lt, o, &mut out);
+        run_near(le, op_le, o, &mut out);
+        run_near(gt, op_gt, o, &mut out);
+        run_near(ge, op_ge, o, &mut out);
         for (pred, t) in &self.tests {
             let (holds, rho) = verdict(t.op, t.lhs.eval(o), t.rhs.eval(o));
             out(*pred as usize, holds, rho);
