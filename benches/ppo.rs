@@ -8,16 +8,18 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::ppo_train::{PpoConfig, PpoTrainer};
+use tlc::runtime::env::particle::Particle;
+use tlc::runtime::learn::ppo::{PpoConfig, PpoTrainer};
+use tlc::runtime::run::ppo::particle_trainer;
 use tlc::span::Source;
 
-fn trainer() -> PpoTrainer {
+fn trainer() -> PpoTrainer<Particle> {
     let path = format!("{}/fixtures/specs/particle.tl", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).unwrap();
     let spec = tlc::load_spec(&Source::new("particle.tl", text), &[]).unwrap();
     let art =
         Artifact::compile(&spec, &[], spec.root().unwrap(), false, DEFAULT_MAX_STATES).unwrap();
-    PpoTrainer::new(&PpoConfig::default(), &art, art.root.index()).unwrap()
+    particle_trainer(&PpoConfig::default(), &art, art.root.index()).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

@@ -14,10 +14,10 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::env::Env;
-use tlc::runtime::grid::{Grid, ACTIONS};
+use tlc::runtime::env::grid::{Grid, ACTIONS};
+use tlc::runtime::env::{ActionSpace, Env};
+use tlc::runtime::learn::qlearn::{self, QConfig};
 use tlc::runtime::mdp::{Mdp, Reward, Settings};
-use tlc::runtime::qlearn::{self, QConfig};
 use tlc::span::Source;
 
 fn artifact(file: &str, flat: bool) -> Artifact {
@@ -55,6 +55,9 @@ impl Env for Replay {
     }
     fn observation(&self) -> &[f64] {
         &self.frames[self.at]
+    }
+    fn action_space(&self) -> ActionSpace {
+        ActionSpace::Discrete(1)
     }
     fn reset(&mut self, _: &mut StdRng) {}
     fn step(&mut self, _: &(), _: &mut StdRng) {

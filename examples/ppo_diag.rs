@@ -12,8 +12,13 @@ fn main() {
         std::process::exit(2);
     };
     let episodes = args.get(1).and_then(|n| n.parse().ok()).unwrap_or(50);
-    let mut t = match tlc::runtime::ppo_train::open_run(std::path::Path::new(dir)) {
-        Ok(t) => t,
+    use tlc::runtime::run::ppo::{open_run, OpenRun};
+    let mut t = match open_run(std::path::Path::new(dir)) {
+        Ok(OpenRun::Particle(t)) => t,
+        Ok(OpenRun::Grid(_)) => {
+            eprintln!("{dir}: a grid run; ppo_diag reads particle runs");
+            std::process::exit(2);
+        }
         Err(e) => {
             eprintln!("{}", e.render());
             std::process::exit(2);
@@ -22,17 +27,19 @@ fn main() {
     let mut out = std::io::stdout().lock();
     let mut failures = 0;
     for e in 0..episodes {
-        let tr = t.trajectory(e);
+        let tr = t.record(e);
         if tr.success {
             continue;
         }
         failures += 1;
-        let n = tr.positions.len();
-        let p = tr.positions[n - 1];
-        let q = tr.positions[n.saturating_sub(2)];
+        let positions: Vec<[f64; 2]> = tr.observations.iter().map(|o| [o[0], o[1]]).collect();
+        let n = positions.len();
+        let p = positions[n - 1];
+        let q = positions[n.saturating_sub(2)];
         let speed = (p[0] - q[0]).hypot(p[1] - q[1]) / 0.1;
-        let d: Vec<String> = tr
-            .sub_regions
+        let d: Vec<String> = t
+            .env()
+            .sub_regions()
             .iter()
             .map(|s| format!("{:.3}", (p[0] - s[0]).hypot(p[1] - s[1])))
             .collect();

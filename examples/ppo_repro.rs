@@ -5,7 +5,7 @@
 //!     [--seed N] [--iterations N] [--every K]
 //! ```
 //!
-//! Trains with `tlc::runtime::ppo_train::train_particle`, prints a line every K iterations
+//! Trains with `tlc::runtime::run::ppo::train_ppo`, prints a line every K iterations
 //! (success fraction and episode length over the last K iterations, the action std, seconds
 //! per iteration), and the final summary as JSON.
 
@@ -14,7 +14,8 @@ use std::time::Instant;
 
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::ppo_train::{train_particle, IterationRow, PpoConfig};
+use tlc::runtime::learn::ppo::{IterationRow, PpoConfig};
+use tlc::runtime::run::ppo::{train_ppo, World};
 use tlc::span::Source;
 
 fn main() {
@@ -96,7 +97,7 @@ fn run() -> tlc::Result<()> {
             last = Instant::now();
         }
     };
-    let summary = train_particle(&config, &artifact, root, &out, false, &mut progress)?;
+    let summary = train_ppo(World::Particle, &config, &artifact, root, &out, false, &mut progress)?;
     println!("{}", serde_json::to_string(&summary).expect("serializes"));
     println!("wall time {:.1} s", start.elapsed().as_secs_f64());
     Ok(())

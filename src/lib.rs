@@ -34,6 +34,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod config;
 pub mod error;
 pub mod span;
 pub mod syntax;

@@ -982,7 +982,7 @@ fn command_line_arguments() {
         vec!["compile", "-e", "F"],
         vec!["check", "-", "-"],
         vec!["train", "--env", "maze", "--fsa", grid, "--out", "r"],
-        vec!["train", "--env", "grid", "--algo", "ppo", "--fsa", grid, "--out", "r"],
+        vec!["train", "--env", "particle", "--learner", "q", "--fsa", grid, "--out", "r"],
         vec!["train", "--env", "grid", "--resume", "--out", "r"],
         vec!["equiv", grid],
         vec!["plot"],

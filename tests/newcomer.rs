@@ -53,7 +53,7 @@ fn eval_of_a_grid_run_says_it_is_for_ppo_runs() {
     let o = tlc(&["eval", s(&run)]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("is a grid run: `tlc eval` evaluates PPO runs"), "{err}");
+    assert!(err.contains("is a Q-learning run: `tlc eval` evaluates PPO runs"), "{err}");
     assert!(err.contains("summary.json") && !err.contains("unknown field"), "{err}");
 }
 
@@ -90,15 +90,15 @@ fn the_readme_lists_every_config_field_with_its_default() {
         readme[start..end].to_string()
     };
     let grid = block("Every config field has the paper's value by default");
-    let parsed = tlc::runtime::train::GridConfig::from_toml("README", &grid)
+    let parsed = tlc::runtime::run::grid::GridConfig::from_toml("README", &grid)
         .unwrap_or_else(|e| panic!("{}", e.render()));
-    assert_eq!(parsed, tlc::runtime::train::GridConfig::default());
+    assert_eq!(parsed, tlc::runtime::run::grid::GridConfig::default());
     let ppo = block("each documented on its field");
-    let parsed = tlc::runtime::ppo_train::PpoConfig::from_toml("README", &ppo)
+    let parsed = tlc::runtime::learn::ppo::PpoConfig::from_toml("README", &ppo)
         .unwrap_or_else(|e| panic!("{}", e.render()));
-    assert_eq!(parsed, tlc::runtime::ppo_train::PpoConfig::default());
+    assert_eq!(parsed, tlc::runtime::learn::ppo::PpoConfig::default());
     // every field is listed (commented-out optional ones count)
-    let json = serde_json::to_value(tlc::runtime::ppo_train::PpoConfig::default()).unwrap();
+    let json = serde_json::to_value(tlc::runtime::learn::ppo::PpoConfig::default()).unwrap();
     for field in json.as_object().unwrap().keys() {
         assert!(ppo.contains(&format!("{field} =")) || field == "mdp", "README lacks `{field}`");
     }

@@ -5,10 +5,12 @@ use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use tlc::nn::adam::Adam;
+use tlc::nn::categorical::CategoricalPolicy;
 use tlc::nn::gaussian::{log_prob_backward, log_probs, GaussianPolicy};
 use tlc::nn::mlp::{orthogonal, Mlp, Workspace};
+use tlc::nn::policy::Policy;
 use tlc::nn::{clip_grad_norm, Params};
-use tlc::runtime::ppo::{
+use tlc::runtime::learn::ppo::loss::{
     policy_loss, value_loss, Minibatch, PolicyLossSettings, PolicyScratch, ValueScratch,
 };
 
@@ -205,6 +207,7 @@ fn ppo_total_loss_gradient_matches_finite_differences_for_every_parameter() {
         lp.iter().zip(&batch.old_log_probs).map(|(l, o)| (l - o).exp()).collect();
     assert!(ratios.iter().all(|r| (r - 0.8).abs() > 1e-3 && (r - 1.2).abs() > 1e-3));
     assert!(ratios.iter().any(|&r| r > 1.2) && ratios.iter().any(|&r| r < 0.8));
+    let policy = Policy::Gaussian(policy);
 
     let mut ps = PolicyScratch::default();
     let mut gp = policy.zeros_like();
@@ -214,7 +217,7 @@ fn ppo_total_loss_gradient_matches_finite_differences_for_every_parameter() {
     let mut gv = value.zeros_like();
     value_loss(&value, &batch, vf_coef, &mut vs, &mut gv);
 
-    let loss_pi = |p: &GaussianPolicy<f64>| {
+    let loss_pi = |p: &Policy<f64>| {
         let mut g = p.zeros_like();
         policy_loss(p, &batch, &settings, &mut PolicyScratch::default(), &mut g).loss
     };
@@ -231,7 +234,8 @@ fn ppo_total_loss_gradient_matches_finite_differences_for_every_parameter() {
 #[test]
 fn ppo_loss_without_normalisation_and_clip_zero_gradient_region() {
     let settings = PolicyLossSettings { clip: 0.2, ent_coef: 0.0, normalize_advantage: false };
-    let (policy, _, batch) = ppo_problem(6);
+    let (gaussian, _, batch) = ppo_problem(6);
+    let policy = Policy::Gaussian(gaussian.clone());
     let mut g = policy.zeros_like();
     policy_loss(&policy, &batch, &settings, &mut PolicyScratch::default(), &mut g);
     check(&policy, &g.to_vec_f64(), |p| {
@@ -242,14 +246,93 @@ fn ppo_loss_without_normalisation_and_clip_zero_gradient_region() {
     let mut b = batch.clone();
     let mut lp = Vec::new();
     let mut ws = Workspace::new();
-    let means = policy.mean.forward(&b.obs, &mut ws).clone();
-    log_probs(&policy.log_std, &means, &b.actions, &mut lp);
+    let means = gaussian.mean.forward(&b.obs, &mut ws).clone();
+    log_probs(&gaussian.log_std, &means, &b.actions, &mut lp);
     for (j, l) in lp.iter().enumerate() {
         b.old_log_probs[j] = l - 1.0; // r = e > 1.2
         b.advantages[j] = 1.0 + j as f64; // A > 0: the clipped term is the minimum
     }
     policy_loss(&policy, &b, &settings, &mut PolicyScratch::default(), &mut g);
-    assert!(g.mean.to_vec_f64().iter().all(|&x| x == 0.0));
+    assert!(g.net().to_vec_f64().iter().all(|&x| x == 0.0));
+}
+
+/// A categorical policy over 4 actions, with a minibatch whose ratios fall on both sides of
+/// the clip range.
+fn categorical_problem(seed: u64) -> (Policy<f64>, Minibatch<f64>) {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut c = CategoricalPolicy::<f64>::new(&[5, 8, 6, 4], 1.0, &mut rng).unwrap();
+    for l in c.logits.layers_mut() {
+        l.b.iter_mut().for_each(|b| *b = rng.gen_range(-0.5..0.5));
+    }
+    let b = 12;
+    let obs = random(5, b, &mut rng);
+    let actions = DMatrix::from_fn(1, b, |_, _| f64::from(rng.gen_range(0..4u8)));
+    let mut ws = Workspace::new();
+    let logits = c.logits.forward(&obs, &mut ws).clone();
+    let old: Vec<f64> = (0..b)
+        .map(|j| {
+            let z: Vec<f64> = logits.column(j).iter().copied().collect();
+            CategoricalPolicy::log_prob(&z, &[actions[(0, j)]]) + rng.gen_range(-0.6..0.6)
+        })
+        .collect();
+    let batch = Minibatch {
+        obs,
+        actions,
+        old_log_probs: old,
+        advantages: (0..b).map(|_| rng.gen_range(-2.0..2.0)).collect(),
+        returns: (0..b).map(|_| rng.gen_range(-1.0..3.0)).collect(),
+    };
+    (Policy::Categorical(c), batch)
+}
+
+#[test]
+fn categorical_log_prob_and_entropy_follow_their_definitions() {
+    let z = [0.3, -1.2, 2.0, 0.0];
+    let sum: f64 = z.iter().map(|v: &f64| v.exp()).sum();
+    let p: Vec<f64> = z.iter().map(|v| v.exp() / sum).collect();
+    for (a, &pa) in p.iter().enumerate() {
+        let lp = CategoricalPolicy::log_prob(&z, &[a as f64]);
+        assert!((lp - pa.ln()).abs() < 1e-12, "action {a}");
+    }
+    let h = -p.iter().map(|q| q * q.ln()).sum::<f64>();
+    let m = DMatrix::from_column_slice(4, 1, &z);
+    assert!((CategoricalPolicy::mean_entropy(&m) - h).abs() < 1e-12);
+    // the mode is the most probable action, and samples follow p
+    let mut out = [0.0];
+    CategoricalPolicy::mode(&z, &mut out);
+    assert_eq!(out[0], 2.0);
+    let mut rng = StdRng::seed_from_u64(3);
+    let mut counts = [0usize; 4];
+    let n = 40_000;
+    for _ in 0..n {
+        CategoricalPolicy::sample(&z, &mut rng, &mut out);
+        counts[out[0] as usize] += 1;
+    }
+    for (k, &c) in counts.iter().enumerate() {
+        let f = c as f64 / n as f64;
+        // 5 standard errors
+        let se = (p[k] * (1.0 - p[k]) / n as f64).sqrt();
+        assert!((f - p[k]).abs() < 5.0 * se, "action {k}: {f} against {}", p[k]);
+    }
+}
+
+#[test]
+fn categorical_ppo_loss_gradient_matches_finite_differences() {
+    for (seed, settings) in [
+        (8, PolicyLossSettings { clip: 0.2, ent_coef: 0.14, normalize_advantage: true }),
+        (9, PolicyLossSettings { clip: 0.2, ent_coef: 0.0, normalize_advantage: false }),
+        (10, PolicyLossSettings { clip: 0.2, ent_coef: 1.5, normalize_advantage: true }),
+    ] {
+        let (policy, batch) = categorical_problem(seed);
+        let mut g = policy.zeros_like();
+        let stats = policy_loss(&policy, &batch, &settings, &mut PolicyScratch::default(), &mut g);
+        assert!(stats.clip_fraction > 0.0 && stats.clip_fraction < 1.0, "{stats:?}");
+        assert!(stats.entropy > 0.0 && stats.entropy < 4f64.ln() + 1e-12, "{stats:?}");
+        check(&policy, &g.to_vec_f64(), |p| {
+            let mut g = p.zeros_like();
+            policy_loss(p, &batch, &settings, &mut PolicyScratch::default(), &mut g).loss
+        });
+    }
 }
 
 #[test]

@@ -5,9 +5,9 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
+use tlc::runtime::env::particle::{self, Particle};
 use tlc::runtime::env::Env;
 use tlc::runtime::mdp::{Mdp, Settings};
-use tlc::runtime::particle::{self, Particle};
 use tlc::span::Source;
 
 fn close(a: f64, b: f64) -> bool {

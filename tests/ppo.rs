@@ -5,9 +5,8 @@ use std::path::{Path, PathBuf};
 
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::ppo_train::{
-    evaluate, resume_particle, train_particle, AutomatonEncoding, PpoConfig, PpoTrainer,
-};
+use tlc::runtime::learn::ppo::{AutomatonEncoding, PpoConfig};
+use tlc::runtime::run::ppo::{self, evaluate, particle_trainer, World};
 use tlc::span::Source;
 
 fn artifact_of(name: &str, text: &str) -> Artifact {
@@ -32,7 +31,7 @@ fn small() -> PpoConfig {
         seed: 7,
         iterations: 4,
         episodes_per_iteration: 3,
-        horizon: 25,
+        horizon: Some(25),
         minibatch: 16,
         epochs: 2,
         policy_hidden: vec![16, 8],
@@ -51,7 +50,15 @@ fn read(d: &Path, f: &str) -> Vec<u8> {
 fn defaults_are_table_1_and_sb3() {
     let c = PpoConfig::default();
     assert_eq!((c.learning_rate, c.gamma, c.gae_lambda), (1e-4, 0.98, 0.98));
-    assert_eq!((c.horizon, c.episodes_per_iteration, c.minibatch, c.epochs), (150, 10, 64, 10));
+    assert_eq!(
+        (
+            c.settings(World::Particle.horizon()).horizon,
+            c.episodes_per_iteration,
+            c.minibatch,
+            c.epochs
+        ),
+        (150, 10, 64, 10)
+    );
     assert_eq!((c.clip, c.vf_coef, c.ent_coef, c.iterations, c.mdp.w), (0.2, 0.1, 0.14, 700, 0.2));
     assert_eq!((c.max_grad_norm, c.adam_eps, c.log_std_init), (0.5, 1e-5, 0.0));
     assert!(c.normalize_advantage && c.bootstrap_truncated);
@@ -93,7 +100,9 @@ fn train_checkpoint_resume_and_evaluate() {
     let root = art.root.index();
     let (a, b) = (dir("whole"), dir("resumed"));
     let mut rows = 0;
-    let whole = train_particle(&small(), &art, root, &a, false, &mut |_| rows += 1).unwrap();
+    let whole =
+        ppo::train_ppo(World::Particle, &small(), &art, root, &a, false, &mut |_| rows += 1)
+            .unwrap();
     assert_eq!(rows, 4);
     for f in ["config.toml", "metrics.csv", "checkpoint.json", "summary.json", "fsa.json"] {
         assert!(a.join(f).exists(), "{f}");
@@ -106,8 +115,8 @@ fn train_checkpoint_resume_and_evaluate() {
 
     // stop after 2 iterations, then resume to 4: the same bytes as the uninterrupted run
     let first = PpoConfig { iterations: 2, ..small() };
-    train_particle(&first, &art, root, &b, false, &mut |_| {}).unwrap();
-    let resumed = resume_particle(&b, Some(4), &mut |_| {}).unwrap();
+    ppo::train_ppo(World::Particle, &first, &art, root, &b, false, &mut |_| {}).unwrap();
+    let resumed = ppo::resume(&b, Some(4), &mut |_| {}).unwrap();
     assert_eq!(resumed, whole);
     for f in ["metrics.csv", "checkpoint.json", "summary.json", "config.toml"] {
         assert_eq!(read(&a, f), read(&b, f), "{f}");
@@ -116,7 +125,7 @@ fn train_checkpoint_resume_and_evaluate() {
     assert_eq!(evaluate(&a, 4).unwrap(), whole);
     // a resume with another config is refused
     let other = PpoConfig { clip: 0.3, ..small() };
-    let e = train_particle(&other, &art, root, &b, true, &mut |_| {}).unwrap_err();
+    let e = ppo::train_ppo(World::Particle, &other, &art, root, &b, true, &mut |_| {}).unwrap_err();
     assert!(e.message().contains("another config"), "{}", e.message());
     for d in [a, b] {
         std::fs::remove_dir_all(d).unwrap();
@@ -129,7 +138,7 @@ fn runs_do_not_depend_on_the_thread_count_and_the_seed_matters() {
     let root = art.root.index();
     let run = |threads: usize, seed: u64| {
         let mut t =
-            PpoTrainer::new(&PpoConfig { threads, seed, iterations: 2, ..small() }, &art, root)
+            particle_trainer(&PpoConfig { threads, seed, iterations: 2, ..small() }, &art, root)
                 .unwrap();
         t.iteration().unwrap();
         t.iteration().unwrap();
@@ -146,25 +155,24 @@ fn one_hot_and_flat_runs_work() {
     let path = "fixtures/specs/particle_flat.tl";
     let flat = artifact_of(path, &std::fs::read_to_string(path).unwrap());
     let cfg = PpoConfig { iterations: 1, automaton_encoding: AutomatonEncoding::OneHot, ..small() };
-    let mut t = PpoTrainer::new(&cfg, &flat, flat.root.index()).unwrap();
+    let mut t = particle_trainer(&cfg, &flat, flat.root.index()).unwrap();
     assert_eq!(t.observation_size(), 18 + 48, "one block of the 48 flat states (no trap)");
     t.iteration().unwrap();
     let hier = particle();
     let cfg = PpoConfig { iterations: 1, relative_positions: true, ..small() };
-    let mut t = PpoTrainer::new(&cfg, &hier, hier.root.index()).unwrap();
+    let mut t = particle_trainer(&cfg, &hier, hier.root.index()).unwrap();
     assert_eq!(t.observation_size(), 22, "four automata as integers");
     t.iteration().unwrap();
     // an evaluation episode step by step: it starts at rest away from every sub-region, moves
     // like the world, and the automaton states have one entry per task
-    let tr = t.trajectory(0);
-    assert_eq!(tr.positions.len(), tr.automaton_states.len());
-    assert!(tr.positions.len() == 26 || tr.success, "the horizon is 25 steps");
-    assert!(tr
-        .sub_regions
-        .iter()
-        .all(|s| { (s[0] - tr.positions[0][0]).hypot(s[1] - tr.positions[0][1]) >= 0.1 }));
+    let tr = t.record(0);
+    let subs = *t.env().sub_regions();
+    let positions: Vec<[f64; 2]> = tr.observations.iter().map(|o| [o[0], o[1]]).collect();
+    assert_eq!(positions.len(), tr.automaton_states.len());
+    assert!(positions.len() == 26 || tr.success, "the horizon is 25 steps");
+    assert!(subs.iter().all(|s| { (s[0] - positions[0][0]).hypot(s[1] - positions[0][1]) >= 0.1 }));
     assert!(tr.automaton_states.iter().all(|q| q.len() == 4));
-    assert_eq!(tr, t.trajectory(0), "the same episode twice");
+    assert_eq!(tr, t.record(0), "the same episode twice");
 }
 
 #[test]
@@ -180,7 +188,8 @@ fn divergence_stops_with_an_error_and_keeps_the_last_good_checkpoint() {
         ..small()
     };
     let d = dir("nan");
-    let e = train_particle(&cfg, &art, art.root.index(), &d, false, &mut |_| {}).unwrap_err();
+    let e = ppo::train_ppo(World::Particle, &cfg, &art, art.root.index(), &d, false, &mut |_| {})
+        .unwrap_err();
     assert!(e.message().contains("not finite"), "{}", e.message());
     assert_eq!(e.kind(), tlc::ErrorKind::Diverged);
     let saved = String::from_utf8(read(&d, "checkpoint.json")).unwrap();
@@ -213,7 +222,7 @@ fn learns_an_easy_task() {
     )
     .unwrap();
     cfg.eval_episodes = 50;
-    let mut t = PpoTrainer::new(&cfg, &art, art.root.index()).unwrap();
+    let mut t = particle_trainer(&cfg, &art, art.root.index()).unwrap();
     let before = t.evaluate(50).success_rate;
     for _ in 0..cfg.iterations {
         t.iteration().unwrap();
@@ -229,7 +238,7 @@ fn target_kl_stops_the_epochs_early_on_any_thread_count() {
     let art = particle();
     let run = |threads: usize, target_kl: Option<f64>| {
         let cfg = PpoConfig { threads, target_kl, epochs: 8, iterations: 2, ..small() };
-        let mut t = PpoTrainer::new(&cfg, &art, art.root.index()).unwrap();
+        let mut t = particle_trainer(&cfg, &art, art.root.index()).unwrap();
         t.iteration().unwrap();
         t.iteration().unwrap();
         (t.rows().last().unwrap().gradient_steps, t.checkpoint_json())

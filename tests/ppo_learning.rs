@@ -5,7 +5,8 @@
 
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::ppo_train::{PpoConfig, PpoTrainer};
+use tlc::runtime::learn::ppo::PpoConfig;
+use tlc::runtime::run::ppo::particle_trainer;
 use tlc::span::Source;
 
 fn artifact(flat: bool) -> Artifact {
@@ -22,7 +23,7 @@ fn learns_the_particle_task_with_guidance() {
     config.iterations = 150;
     for flat in [false, true] {
         let art = artifact(flat);
-        let mut t = PpoTrainer::new(&config, &art, art.root.index()).unwrap();
+        let mut t = particle_trainer(&config, &art, art.root.index()).unwrap();
         let before = t.evaluate(50).success_rate;
         for _ in 0..config.iterations {
             t.iteration().unwrap();

@@ -7,7 +7,7 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::grid::Grid;
+use tlc::runtime::env::grid::Grid;
 use tlc::runtime::mdp::{Mdp, Reward, Settings};
 use tlc::span::Source;
 

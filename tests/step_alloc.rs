@@ -9,7 +9,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::grid::{Grid, ACTIONS};
+use tlc::runtime::env::grid::{Grid, ACTIONS};
 use tlc::runtime::mdp::{Mdp, Reward, Settings};
 use tlc::span::Source;
 

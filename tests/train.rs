@@ -354,7 +354,8 @@ fn a_predicate_true_on_every_cell_is_an_error_not_a_panic() {
 /// is refused, naming the limit.
 #[test]
 fn evaluation_memory_does_not_grow_with_the_horizon() {
-    use tlc::runtime::train::{GridConfig, MAX_HORIZON};
+    use tlc::runtime::mdp::MAX_HORIZON;
+    use tlc::runtime::run::grid::GridConfig;
     let text = "var x, y; pred goal = x > 100; task main = F goal;";
     let spec = tlc::load_spec(&tlc::span::Source::new("unreachable.tl", text), &[]).unwrap();
     let art = tlc::artifact::Artifact::compile(
@@ -366,13 +367,14 @@ fn evaluation_memory_does_not_grow_with_the_horizon() {
     )
     .unwrap();
     let mut run = GridConfig::default();
-    run.mdp.horizon = MAX_HORIZON;
+    run.mdp.horizon = Some(MAX_HORIZON);
     run.q.updates = 2000;
     run.q.log_every = 1000;
     run.eval_episodes = 5;
     let out = dir("long-horizon");
     let summary =
-        tlc::runtime::train::train_grid(&art, art.root.index(), &run, &out, None, |_| {}).unwrap();
+        tlc::runtime::run::grid::train_grid(&art, art.root.index(), &run, &out, None, |_| {})
+            .unwrap();
     let states = 81 * 2;
     for e in &summary.evaluation {
         assert!(!e.success);

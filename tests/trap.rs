@@ -10,9 +10,9 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::grid::{Grid, ACTIONS};
+use tlc::runtime::env::grid::{Grid, ACTIONS};
+use tlc::runtime::learn::qlearn;
 use tlc::runtime::mdp::{Mdp, Reward, Settings};
-use tlc::runtime::qlearn;
 use tlc::span::Source;
 
 const GAMMA: f64 = 0.99;
@@ -26,7 +26,7 @@ fn artifact(path: &str) -> Artifact {
 }
 
 fn mdp(art: &Artifact, settings: Settings) -> Mdp<Grid> {
-    let regions = tlc::runtime::train::grid_regions(art, 9);
+    let regions = tlc::runtime::run::grid::grid_regions(art, 9);
     let grid = Grid::new(9, |x, y| {
         let c = (y as i64 * 9 + x as i64) as usize;
         regions.iter().all(|r| !r.cells[c])
@@ -105,7 +105,8 @@ fn optimal_policy_outcomes(
                     }
                 }
             }
-            (start, outcome, qlearn::shortest(m, start, &mut rng))
+            let index = (start.1 * m.env().size() + start.0) as usize;
+            (start, outcome, qlearn::shortest(m, index, &mut rng))
         })
         .collect()
 }

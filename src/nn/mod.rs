@@ -1,6 +1,7 @@
 //! Small dense networks for PPO (SPEC 9): multilayer perceptrons with ReLU hidden layers
-//! ([`mlp`]), a diagonal Gaussian policy with a state-independent log-std ([`gaussian`]), and
-//! Adam with global gradient-norm clipping ([`adam`]).
+//! ([`mlp`]), a diagonal Gaussian policy with a state-independent log-std ([`gaussian`]), a
+//! categorical policy ([`categorical`]), either one as a [`policy::Policy`], and Adam with
+//! global gradient-norm clipping ([`adam`]).
 //!
 //! Matrices are `nalgebra` column-major [`DMatrix`]es with **one sample per column**: a
 //! minibatch of B observations of dimension n is an n × B matrix, so each sample is contiguous.
@@ -11,8 +12,10 @@
 //! `tests/nn.rs` run in `f64` against central finite differences, training runs in `f32`.
 
 pub mod adam;
+pub mod categorical;
 pub mod gaussian;
 pub mod mlp;
+pub mod policy;
 
 use nalgebra::DMatrix;
 use rand::rngs::StdRng;

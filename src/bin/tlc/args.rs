@@ -133,7 +133,7 @@ pub enum EnvArg {
 
 /// The learners.
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum AlgoArg {
+pub enum LearnerArg {
     /// Tabular Q-learning.
     Q,
     /// PPO with GAE.
@@ -156,9 +156,9 @@ pub struct TrainArgs {
     #[arg(long, value_name = "NAME")]
     pub task: Option<String>,
 
-    /// The learner (default: q on the grid).
-    #[arg(long, value_enum)]
-    pub algo: Option<AlgoArg>,
+    /// The learner (default: q on the grid, ppo on the particle world; `--algo` is the same).
+    #[arg(long, value_enum, visible_alias = "algo")]
+    pub learner: Option<LearnerArg>,
 
     /// A TOML config; every field defaults to the paper's value.
     #[arg(long, value_name = "FILE")]
@@ -196,7 +196,7 @@ pub struct TrainArgs {
 /// Arguments of `tlc eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// A PPO run directory (written by `tlc train --env particle`).
+    /// A PPO run directory (written by `tlc train --learner ppo`).
     #[arg(value_name = "DIR")]
     pub run: String,
 

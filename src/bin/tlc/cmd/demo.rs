@@ -6,8 +6,9 @@ use std::time::Instant;
 
 use tlc::artifact::Artifact;
 use tlc::automaton::DEFAULT_MAX_STATES;
-use tlc::runtime::qlearn::mean_std;
-use tlc::runtime::train::{read_curve, train_grid, GridConfig};
+use tlc::runtime::learn::mean_std;
+use tlc::runtime::run::grid::{train_grid, GridConfig};
+use tlc::runtime::run::metrics::read_curve;
 use tlc::span::Source;
 use tlc::{Error, ErrorKind, Result};
 

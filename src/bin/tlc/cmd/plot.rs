@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use tlc::plot::{pool, Curve};
-use tlc::runtime::train::{read_curve, run_kind, RunKind};
+use tlc::runtime::run::metrics::{read_curve, run_kind, RunKind};
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::PlotArgs;
@@ -63,7 +63,7 @@ fn refuse_non_png(path: &Path, force: bool) -> Result<()> {
 fn axis(runs: &[String]) -> Result<&'static str> {
     let kinds: Vec<(&String, Option<RunKind>)> =
         runs.iter().map(|d| (d, RunKind::of(Path::new(d)))).collect();
-    let grid = kinds.iter().find(|k| k.1 == Some(RunKind::Grid));
+    let grid = kinds.iter().find(|k| k.1 == Some(RunKind::QLearning));
     let ppo = kinds.iter().find(|k| k.1 == Some(RunKind::Ppo));
     match (grid, ppo) {
         (Some(g), Some(p)) => Err(Error::new(
@@ -75,7 +75,7 @@ fn axis(runs: &[String]) -> Result<&'static str> {
         )
         .with_help("plot the grid runs and the PPO runs in separate figures")),
         (None, Some(_)) => Ok(RunKind::Ppo.x_axis()),
-        (Some(_), None) => Ok(RunKind::Grid.x_axis()),
+        (Some(_), None) => Ok(RunKind::QLearning.x_axis()),
         (None, None) => Ok("policy updates"),
     }
 }

@@ -3,31 +3,31 @@
 use std::io::Write;
 use std::path::Path;
 
-use tlc::runtime::ppo_train::{self, PpoConfig, PpoSummary};
-use tlc::runtime::train::{train_grid, GridConfig};
+use tlc::runtime::learn::ppo::{IterationRow, PpoConfig, PpoSummary};
+use tlc::runtime::run::grid::{train_grid, GridConfig};
+use tlc::runtime::run::metrics::RunKind;
+use tlc::runtime::run::ppo::{self, World};
 use tlc::{Error, ErrorKind, Result};
 
-use crate::args::{AlgoArg, EnvArg, EvalArgs, SpecArgs, TrainArgs};
+use crate::args::{EnvArg, EvalArgs, LearnerArg, SpecArgs, TrainArgs};
 use crate::input::{artifact, lock_dir, read_source};
 use crate::{print_line, Outcome};
 
 pub fn run(args: &TrainArgs) -> Result<Outcome> {
     let usage = |m: &str| Err(Error::new(ErrorKind::Usage, m.to_string()));
-    match (args.env, args.algo) {
-        (EnvArg::Grid, None | Some(AlgoArg::Q)) => grid(args),
-        (EnvArg::Grid, Some(AlgoArg::Ppo)) => {
-            usage("the grid is learned with tabular Q-learning (--algo q)")
-        }
-        (EnvArg::Particle, None | Some(AlgoArg::Ppo)) => particle(args),
-        (EnvArg::Particle, Some(AlgoArg::Q)) => {
-            usage("the particle world is continuous: it is learned with PPO (--algo ppo)")
-        }
+    match (args.env, args.learner) {
+        (EnvArg::Grid, None | Some(LearnerArg::Q)) => grid(args),
+        (EnvArg::Grid, Some(LearnerArg::Ppo)) => ppo_run(args, World::Grid),
+        (EnvArg::Particle, None | Some(LearnerArg::Ppo)) => ppo_run(args, World::Particle),
+        (EnvArg::Particle, Some(LearnerArg::Q)) => usage(
+            "the particle world is continuous: it is learned with PPO (--learner ppo); tabular Q-learning needs finitely many states",
+        ),
     }
 }
 
 fn grid(args: &TrainArgs) -> Result<Outcome> {
     if args.resume {
-        return Err(Error::new(ErrorKind::Usage, "--resume applies to PPO runs")
+        return Err(Error::new(ErrorKind::Usage, "--resume applies to PPO runs (--learner ppo)")
             .with_help("a grid run takes a fraction of a second: run it again"));
     }
     refuse_existing_run(Path::new(&args.out), args.force, "")?;
@@ -81,25 +81,42 @@ fn gap(g: f64) -> String {
     }
 }
 
-fn particle(args: &TrainArgs) -> Result<Outcome> {
+fn ppo_run(args: &TrainArgs, world: World) -> Result<Outcome> {
     if args.trace_rewards.is_some() {
-        return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to grid runs"));
+        return Err(Error::new(ErrorKind::Usage, "--trace-rewards applies to Q-learning runs"));
     }
     let out = Path::new(&args.out);
     if !args.resume {
         refuse_existing_run(out, args.force, ", --resume to continue it,")?;
     }
-    // --resume without --config continues with the run's own config and artifact
-    let from_checkpoint =
-        args.resume && args.config.is_none() && out.join("checkpoint.json").exists();
+    // --resume without --fsa continues with the run's own artifact, and without --config with
+    // its own config too
+    let read_config = |path: &str| -> Result<PpoConfig> {
+        let source = read_source(path)?;
+        PpoConfig::from_toml(source.name(), source.text())
+    };
+    let from_checkpoint = args.resume && args.fsa.is_none() && out.join("checkpoint.json").exists();
     let (config, art, root) = if from_checkpoint {
-        if args.seed.is_some() || args.fsa.is_some() {
+        if args.seed.is_some() {
+            return Err(Error::new(ErrorKind::Usage, "a resumed run keeps its seed: drop --seed"));
+        }
+        let (saved_world, saved, art, root) = ppo::load_run(out)?;
+        if saved_world != world {
             return Err(Error::new(
                 ErrorKind::Usage,
-                "a resumed run keeps its seed and artifact: drop --seed and --fsa",
+                format!(
+                    "`{}` holds a {} run, not a {} run",
+                    out.display(),
+                    saved_world.name(),
+                    world.name()
+                ),
             ));
         }
-        ppo_train::load_run(out)?
+        let config = match &args.config {
+            Some(path) => read_config(path)?,
+            None => saved,
+        };
+        (config, art, root)
     } else {
         let Some(fsa) = args.fsa.as_deref() else {
             return Err(Error::new(
@@ -108,11 +125,14 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
             )
             .with_help("start the run with --fsa"));
         };
+        if args.resume && args.config.is_none() && out.join("checkpoint.json").exists() {
+            return Err(Error::new(
+                ErrorKind::Usage,
+                "a resumed run keeps its seed and artifact: drop --seed and --fsa",
+            ));
+        }
         let mut config = match &args.config {
-            Some(path) => {
-                let source = read_source(path)?;
-                PpoConfig::from_toml(source.name(), source.text())?
-            }
+            Some(path) => read_config(path)?,
             None => PpoConfig::default(),
         };
         if let Some(seed) = args.seed {
@@ -127,7 +147,7 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
     let bar = progress_bar(config.iterations as u64, "iterations");
     // the running success rate: over the last 10 iterations
     let mut recent = std::collections::VecDeque::new();
-    let mut progress = |row: &ppo_train::IterationRow| {
+    let mut progress = |row: &IterationRow| {
         let row = &row.episodes;
         recent.push_back(row.success_fraction);
         if recent.len() > 10 {
@@ -140,7 +160,7 @@ fn particle(args: &TrainArgs) -> Result<Outcome> {
             row.episode_length_mean
         ));
     };
-    let summary = ppo_train::train_particle(&config, &art, root, out, args.resume, &mut progress)?;
+    let summary = ppo::train_ppo(world, &config, &art, root, out, args.resume, &mut progress)?;
     bar.finish_and_clear();
     print_line(&mut std::io::stdout().lock(), &describe(&summary, &args.out))?;
     Ok(Outcome::Yes)
@@ -174,16 +194,14 @@ fn describe(s: &PpoSummary, dir: &str) -> String {
 }
 
 pub fn eval(args: &EvalArgs, out: &mut impl Write) -> Result<Outcome> {
-    if tlc::runtime::train::RunKind::of(Path::new(&args.run))
-        == Some(tlc::runtime::train::RunKind::Grid)
-    {
+    if RunKind::of(Path::new(&args.run)) == Some(RunKind::QLearning) {
         return Err(Error::new(
             ErrorKind::Usage,
-            format!("`{}` is a grid run: `tlc eval` evaluates PPO runs", args.run),
+            format!("`{}` is a Q-learning run: `tlc eval` evaluates PPO runs", args.run),
         )
         .with_help("a grid run's evaluation is its summary.json (greedy episodes from random starts, with their optimal lengths); train again with eval_episodes = N for more"));
     }
-    let summary = ppo_train::evaluate(Path::new(&args.run), args.episodes)?;
+    let summary = ppo::evaluate(Path::new(&args.run), args.episodes)?;
     let line = if args.json {
         serde_json::to_string(&summary).expect("summaries serialize")
     } else {

@@ -5,7 +5,7 @@
 use rand::rngs::StdRng;
 use rand::Rng;
 
-use super::env::Env;
+use super::{ActionSpace, Env, FiniteEnv};
 
 /// The number of actions.
 pub const ACTIONS: usize = 5;
@@ -86,6 +86,10 @@ impl Env for Grid {
         &self.obs
     }
 
+    fn action_space(&self) -> ActionSpace {
+        ActionSpace::Discrete(ACTIONS)
+    }
+
     fn reset(&mut self, rng: &mut StdRng) {
         let (x, y) = self.starts[rng.gen_range(0..self.starts.len())];
         self.set_cell(x, y);
@@ -105,5 +109,17 @@ impl Env for Grid {
     fn state_index(&self) -> usize {
         let (x, y) = self.cell();
         (y * self.size + x) as usize
+    }
+}
+
+impl FiniteEnv for Grid {
+    #[inline]
+    fn set_state_index(&mut self, index: usize) {
+        let size = self.size as usize;
+        self.set_cell((index % size) as i64, (index / size) as i64);
+    }
+
+    fn is_deterministic(&self) -> bool {
+        true
     }
 }

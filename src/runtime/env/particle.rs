@@ -16,7 +16,7 @@
 use rand::rngs::StdRng;
 use rand::Rng;
 
-use super::env::Env;
+use super::{ActionSpace, Env};
 use crate::error::{Error, ErrorKind, Result};
 
 /// The integration step.
@@ -52,6 +52,7 @@ pub struct Particle {
     regions: [[f64; 2]; 3],
     subs: [[f64; 2]; 7],
     obs: Vec<f64>,
+    relative: bool,
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -83,9 +84,19 @@ impl Particle {
             regions: [[0.0; 2]; 3],
             subs: [[0.0; 2]; 7],
             obs: vec![0.0; 18],
+            relative: false,
         };
         world.observe();
         Ok(world)
+    }
+
+    /// The same world handing learners the sub-region centres relative to the agent
+    /// (r_ij − p) instead of absolute, when `relative` ([`Env::learner_view`]; a departure from
+    /// the paper: the same information, but a network no longer has to learn the
+    /// differences; see tools/ppo-repro/README.md).
+    pub fn relative_positions(mut self, relative: bool) -> Particle {
+        self.relative = relative;
+        self
     }
 
     /// The sub-regions' radius.
@@ -194,6 +205,23 @@ impl Env for Particle {
 
     fn observation(&self) -> &[f64] {
         &self.obs
+    }
+
+    fn action_space(&self) -> ActionSpace {
+        ActionSpace::Box { low: vec![-1.0; 2], high: vec![1.0; 2] }
+    }
+
+    /// With [`Particle::relative_positions`], the sub-region centres relative to the agent
+    /// (r_ij − p) instead of absolute.
+    fn learner_view(&self, obs: &mut [f64]) {
+        if self.relative {
+            // px, py, vx, vy, then the sub-region centres' (x, y) pairs (SPEC 8.2)
+            let (px, py) = (obs[0], obs[1]);
+            for pair in obs[4..4 + 2 * SUB_NAMES.len()].chunks_exact_mut(2) {
+                pair[0] -= px;
+                pair[1] -= py;
+            }
+        }
     }
 
     fn reset(&mut self, rng: &mut StdRng) {

@@ -1,6 +1,7 @@
-//! Tabular Q-learning on the grid's augmented MDP (SPEC 9): γ 0.99, learning rate 0.03,
-//! ε-greedy with ε linear from 1.0 to 0.1 over 2×10⁵ steps, 1.5×10⁵ update steps, Q
-//! initialised to 0, greedy evaluation. A state is the cell and the automaton states.
+//! Tabular Q-learning on the augmented MDP of any finite environment ([`FiniteEnv`] with
+//! discrete actions; SPEC 9): γ 0.99, learning rate 0.03, ε-greedy with ε linear from 1.0 to
+//! 0.1 over 2×10⁵ steps, 1.5×10⁵ update steps, Q initialised to 0, greedy evaluation. A
+//! state is the environment's state index and the automaton states.
 
 use std::collections::{HashMap, VecDeque};
 
@@ -8,9 +9,10 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
-use super::grid::{Grid, ACTIONS};
-use super::mdp::{Mdp, Transition};
+use super::{mean_std, MetricsRow};
 use crate::error::{Error, ErrorKind, Result};
+use crate::runtime::env::{ActionSpace, Env, FiniteEnv};
+use crate::runtime::mdp::{Mdp, Transition};
 
 /// Q-learning settings (the paper's values are the defaults).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,102 +85,77 @@ impl QConfig {
     }
 }
 
-/// A Q-table over cells × automaton states.
+/// A Q-table over environment states × automaton states.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QTable {
-    size: usize,
+    env_states: usize,
+    actions: usize,
     radix: Vec<usize>,
-    values: Vec<[f64; ACTIONS]>,
+    /// `actions` values per state, state by state.
+    values: Vec<f64>,
 }
 
 impl QTable {
-    /// A zero table for a grid of side `size` and automata of the given sizes.
-    pub fn new(size: usize, automaton_sizes: &[usize]) -> QTable {
-        QTable::filled(size, automaton_sizes, 0.0)
+    /// A table whose every value is `value`, for `env_states` environment states, `actions`
+    /// actions and automata of the given sizes.
+    pub fn filled(
+        env_states: usize,
+        actions: usize,
+        automaton_sizes: &[usize],
+        value: f64,
+    ) -> QTable {
+        let states = env_states * automaton_sizes.iter().product::<usize>();
+        QTable {
+            env_states,
+            actions,
+            radix: automaton_sizes.to_vec(),
+            values: vec![value; states * actions],
+        }
     }
 
-    /// A table whose every value is `value`.
-    pub fn filled(size: usize, automaton_sizes: &[usize], value: f64) -> QTable {
-        let states = size * size * automaton_sizes.iter().product::<usize>();
-        QTable { size, radix: automaton_sizes.to_vec(), values: vec![[value; ACTIONS]; states] }
-    }
-
-    /// The index of a state.
-    pub fn index(&self, (x, y): (i64, i64), automata: &[u32]) -> usize {
+    /// The index of a state: the automaton states in mixed radix, then the environment's.
+    #[inline]
+    pub fn index(&self, env_state: usize, automata: &[u32]) -> usize {
         let mut i = 0;
         for (&q, &r) in automata.iter().zip(&self.radix) {
             i = i * r + q as usize;
         }
-        i * self.size * self.size + y as usize * self.size + x as usize
+        i * self.env_states + env_state
     }
 
-    /// The values of a state.
-    pub fn values(&self, state: usize) -> &[f64; ACTIONS] {
-        &self.values[state]
+    /// The number of actions.
+    pub fn actions(&self) -> usize {
+        self.actions
     }
 
-    /// The table as JSON: the automaton radices, the grid size, and one row of action values
-    /// per state.
-    pub fn to_json(&self) -> String {
-        let json = serde_json::json!({ "size": self.size, "automaton_sizes": self.radix, "values": self.values });
-        format!("{json}\n")
+    /// The values of a state, one per action.
+    #[inline]
+    pub fn values(&self, state: usize) -> &[f64] {
+        &self.values[state * self.actions..(state + 1) * self.actions]
+    }
+
+    fn values_mut(&mut self, state: usize) -> &mut [f64] {
+        &mut self.values[state * self.actions..(state + 1) * self.actions]
+    }
+
+    /// The table as JSON: `fields` (what the environment says of itself), the automaton
+    /// radices, and one row of action values per state.
+    pub fn to_json(&self, fields: &[(&str, serde_json::Value)]) -> String {
+        let mut json = serde_json::Map::new();
+        for (k, v) in fields {
+            json.insert(k.to_string(), v.clone());
+        }
+        json.insert("automaton_sizes".into(), serde_json::json!(self.radix));
+        let rows: Vec<&[f64]> = self.values.chunks(self.actions).collect();
+        json.insert("values".into(), serde_json::json!(rows));
+        format!("{}\n", serde_json::Value::Object(json))
     }
 
     /// The greedy action (the first of equal values).
     pub fn greedy(&self, state: usize) -> usize {
-        let v = &self.values[state];
-        (0..ACTIONS).fold(0, |best, a| if v[a] > v[best] { a } else { best })
+        let v = self.values(state);
+        (0..self.actions).fold(0, |best, a| if v[a] > v[best] { a } else { best })
     }
-}
-
-/// One row of metrics: the episodes that ended in the last `log_every` updates.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct MetricsRow {
-    /// Policy updates so far.
-    pub updates: u64,
-    /// Environment steps so far.
-    pub env_steps: u64,
-    /// Episodes that ended in this window.
-    pub episodes: usize,
-    /// Their mean length.
-    pub episode_length_mean: f64,
-    /// Its standard deviation.
-    pub episode_length_std: f64,
-    /// The fraction that succeeded.
-    pub success_fraction: f64,
-    /// Their mean return.
-    pub mean_return: f64,
-}
-
-impl MetricsRow {
-    /// The CSV header of these columns (no newline).
-    pub const CSV_HEADER: &'static str =
-        "updates,env_steps,episodes,episode_length_mean,episode_length_std,success_fraction,mean_return";
-
-    /// The row's CSV cells (no newline).
-    pub fn csv(&self) -> String {
-        format!(
-            "{},{},{},{},{},{},{}",
-            self.updates,
-            self.env_steps,
-            self.episodes,
-            self.episode_length_mean,
-            self.episode_length_std,
-            self.success_fraction,
-            self.mean_return
-        )
-    }
-}
-
-/// Mean and population standard deviation.
-pub fn mean_std(values: &[f64]) -> (f64, f64) {
-    if values.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
-    (mean, var.sqrt())
 }
 
 /// One training step, as [`train`] shows it to its observer.
@@ -190,8 +167,8 @@ pub struct StepView<'a> {
     pub step: u64,
     /// The action taken.
     pub action: usize,
-    /// The cell reached.
-    pub cell: (i64, i64),
+    /// The environment's state reached (its index).
+    pub state: usize,
     /// The automaton states before the step (children first, the root last).
     pub before: &'a [u32],
     /// The automaton states after it.
@@ -200,52 +177,71 @@ pub struct StepView<'a> {
     pub transition: &'a Transition,
 }
 
+/// The number of actions of a finite environment, or an error naming what tabular learning
+/// needs.
+pub fn action_count<E: Env>(env: &E) -> Result<usize> {
+    let refuse = |why: &str| {
+        Err(Error::new(ErrorKind::Usage, format!("tabular Q-learning needs {why}"))
+            .with_help("learn a continuous world with PPO (--learner ppo)"))
+    };
+    if env.state_count().is_none() {
+        return refuse("an environment with finitely many states");
+    }
+    match env.action_space() {
+        ActionSpace::Discrete(n) if n > 0 => Ok(n),
+        ActionSpace::Discrete(_) => refuse("at least one action"),
+        ActionSpace::Box { .. } => refuse("discrete actions"),
+    }
+}
+
 /// Trains a Q-table with ε-greedy exploration; `on_step` sees every step, `progress` every
 /// metrics row.
-pub fn train(
-    mdp: &mut Mdp<Grid>,
+pub fn train<E: FiniteEnv<Action = usize>>(
+    mdp: &mut Mdp<E>,
     config: &QConfig,
     seed: u64,
     mut on_step: impl FnMut(&StepView),
     mut progress: impl FnMut(&MetricsRow),
 ) -> Result<(QTable, Vec<MetricsRow>)> {
     config.check()?;
+    let actions = action_count(mdp.env())?;
+    let env_states = mdp.env().state_count().expect("checked by action_count");
     let mut rng = StdRng::seed_from_u64(seed);
-    let mut q = QTable::filled(mdp.env().size() as usize, &mdp.automaton_sizes(), config.initial);
+    let mut q = QTable::filled(env_states, actions, &mdp.automaton_sizes(), config.initial);
     let mut rows = Vec::new();
     let (mut lengths, mut returns, mut successes) = (Vec::new(), Vec::new(), 0usize);
     mdp.reset(&mut rng);
     let (mut length, mut ret, mut episode) = (0u64, 0.0, 0u64);
-    let mut state = q.index(mdp.env().cell(), mdp.automaton_states());
+    let mut state = q.index(mdp.env().state_index(), mdp.automaton_states());
     for update in 1..=config.updates {
         let action = if rng.gen::<f64>() < config.epsilon(update - 1) {
-            rng.gen_range(0..ACTIONS)
+            rng.gen_range(0..actions)
         } else {
             // ties broken at random while learning
-            let v = &q.values[state];
+            let v = q.values(state);
             let best = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
             let ties = v.iter().filter(|&&x| x == best).count();
             let k = rng.gen_range(0..ties);
-            (0..ACTIONS).filter(|&a| v[a] == best).nth(k).expect("k < ties")
+            (0..actions).filter(|&a| v[a] == best).nth(k).expect("k < ties")
         };
         let t = mdp.step(&action, &mut rng);
         on_step(&StepView {
             episode,
             step: length + 1,
             action,
-            cell: mdp.env().cell(),
+            state: mdp.env().state_index(),
             before: mdp.previous_automaton_states(),
             after: mdp.automaton_states(),
             transition: &t,
         });
-        let next = q.index(mdp.env().cell(), mdp.automaton_states());
+        let next = q.index(mdp.env().state_index(), mdp.automaton_states());
         let target = if t.end.terminated {
             t.reward
         } else {
             t.reward
-                + config.gamma * q.values[next].iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                + config.gamma * q.values(next).iter().cloned().fold(f64::NEG_INFINITY, f64::max)
         };
-        let cell = &mut q.values[state][action];
+        let cell = &mut q.values_mut(state)[action];
         *cell += config.learning_rate * (target - *cell);
         if !cell.is_finite() {
             return Err(Error::new(
@@ -261,7 +257,7 @@ pub fn train(
             returns.push(ret);
             successes += usize::from(t.success);
             mdp.reset(&mut rng);
-            state = q.index(mdp.env().cell(), mdp.automaton_states());
+            state = q.index(mdp.env().state_index(), mdp.automaton_states());
             (length, ret) = (0, 0.0);
             episode += 1;
         }
@@ -291,34 +287,33 @@ pub fn train(
 }
 
 /// The outcome of one greedy episode.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Episode {
-    /// The start cell.
-    pub start: (i64, i64),
+    /// The start (the environment's state index).
+    pub start: usize,
     /// Whether the root accepted.
     pub success: bool,
     /// Steps taken.
     pub length: usize,
     /// The shortest satisfying episode from the same start, if there is one.
     pub optimal: Option<usize>,
-    /// The cells visited and the automaton states there, the start included, up to the first
+    /// The states visited and the automaton states there, the start included, up to the first
     /// state visited twice (included): from there the greedy policy, deterministic on a
     /// deterministic grid, repeats the same cycle until the horizon. So the path is never
     /// longer than the number of states, whatever the horizon (issue 14: all of a 10⁶-step
     /// horizon was kept).
-    #[serde(skip)]
-    pub path: Vec<((i64, i64), Vec<u32>)>,
+    pub path: Vec<(usize, Vec<u32>)>,
 }
 
 /// Runs the greedy policy from `start`. A state reached twice means the policy cycles: the
 /// episode is a failure of the horizon's length, found without stepping to the horizon.
-pub fn greedy_episode(
-    mdp: &mut Mdp<Grid>,
+pub fn greedy_episode<E: FiniteEnv<Action = usize>>(
+    mdp: &mut Mdp<E>,
     q: &QTable,
-    start: (i64, i64),
+    start: usize,
     rng: &mut StdRng,
 ) -> Episode {
-    let end = mdp.reset_with(|g| g.set_cell(start.0, start.1));
+    let end = mdp.reset_with(|e| e.set_state_index(start));
     let mut path = vec![(start, mdp.automaton_states().to_vec())];
     let mut seen: std::collections::HashSet<usize> =
         std::collections::HashSet::from([q.index(start, mdp.automaton_states())]);
@@ -327,10 +322,10 @@ pub fn greedy_episode(
         mdp.root_accepts()
     } else {
         loop {
-            let a = q.greedy(q.index(mdp.env().cell(), mdp.automaton_states()));
+            let a = q.greedy(q.index(mdp.env().state_index(), mdp.automaton_states()));
             let t = mdp.step(&a, rng);
             length += 1;
-            let cell = mdp.env().cell();
+            let cell = mdp.env().state_index();
             path.push((cell, mdp.automaton_states().to_vec()));
             if t.end.terminated || t.end.truncated {
                 break t.success;
@@ -341,20 +336,26 @@ pub fn greedy_episode(
             }
         }
     };
-    Episode { start, success, length, optimal: shortest(mdp, start, rng), path }
+    let optimal = if mdp.env().is_deterministic() { shortest(mdp, start, rng) } else { None };
+    Episode { start, success, length, optimal, path }
 }
 
-/// The fewest steps from `start` to the root's acceptance, by breadth-first search over cells ×
-/// automaton states (the grid is deterministic), within the horizon.
-pub fn shortest(mdp: &mut Mdp<Grid>, start: (i64, i64), rng: &mut StdRng) -> Option<usize> {
-    mdp.reset_with(|g| g.set_cell(start.0, start.1));
+/// The fewest steps from `start` to the root's acceptance, by breadth-first search over
+/// environment states × automaton states (for a deterministic environment).
+pub fn shortest<E: FiniteEnv<Action = usize>>(
+    mdp: &mut Mdp<E>,
+    start: usize,
+    rng: &mut StdRng,
+) -> Option<usize> {
+    let actions = action_count(mdp.env()).ok()?;
+    mdp.reset_with(|e| e.set_state_index(start));
     let first = (start, mdp.automaton_states().to_vec());
-    let mut seen: HashMap<((i64, i64), Vec<u32>), usize> = HashMap::from([(first.clone(), 0)]);
+    let mut seen: HashMap<(usize, Vec<u32>), usize> = HashMap::from([(first.clone(), 0)]);
     let mut queue = VecDeque::from([first]);
     while let Some((cell, states)) = queue.pop_front() {
         let depth = seen[&(cell, states.clone())];
-        for a in 0..ACTIONS {
-            mdp.reset_with(|g| g.set_cell(cell.0, cell.1));
+        for a in 0..actions {
+            mdp.reset_with(|e| e.set_state_index(cell));
             mdp.set_automaton_states(&states);
             let t = mdp.step(&a, rng);
             if t.success {
@@ -363,7 +364,7 @@ pub fn shortest(mdp: &mut Mdp<Grid>, start: (i64, i64), rng: &mut StdRng) -> Opt
             if t.end.terminated {
                 continue;
             }
-            let key = (mdp.env().cell(), mdp.automaton_states().to_vec());
+            let key = (mdp.env().state_index(), mdp.automaton_states().to_vec());
             if !seen.contains_key(&key) {
                 seen.insert(key.clone(), depth + 1);
                 queue.push_back(key);

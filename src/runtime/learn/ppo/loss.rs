@@ -8,14 +8,17 @@
 //! - policy: L_π = −(1/B) Σ_j min(r_j A_j, clip(r_j, 1 − ε, 1 + ε) A_j) − c_ent · H(π);
 //! - value:  L_V = c_vf · (1/B) Σ_j (R_j − V(o_j))² (no value clipping, as SB3's default).
 //!
-//! The total loss is L_π + L_V. The two terms share no parameter (the networks are separate and
+//! H is the Gaussian's entropy (the same in every state), or the mean over the minibatch of
+//! the categorical's. The total loss is L_π + L_V. The two terms share no parameter (the networks are separate and
 //! the log-std belongs to the policy), so their gradients can be computed on two threads;
 //! only the gradient-norm clip looks at both (SB3 clips the joint norm of all parameters).
 
 use nalgebra::DMatrix;
 
-use crate::nn::gaussian::{log_prob_backward, log_probs, GaussianPolicy};
+use crate::nn::categorical::CategoricalPolicy;
+use crate::nn::gaussian::{log_prob_backward, log_probs};
 use crate::nn::mlp::{Mlp, Workspace};
+use crate::nn::policy::Policy;
 use crate::nn::{fit, Scalar};
 
 /// One minibatch: observations and actions one sample per column.
@@ -90,16 +93,34 @@ pub struct ValueScratch<T: Scalar> {
 
 /// L_π on `batch` and its gradient with respect to every parameter of `policy`, written into
 /// `grad` (overwritten).
+///
+/// # Panics
+/// If `grad` is not of the same kind as `policy`.
 pub fn policy_loss<T: Scalar>(
-    policy: &GaussianPolicy<T>,
+    policy: &Policy<T>,
     batch: &Minibatch<T>,
     settings: &PolicyLossSettings,
     scratch: &mut PolicyScratch<T>,
-    grad: &mut GaussianPolicy<T>,
+    grad: &mut Policy<T>,
 ) -> PolicyStats {
     let b = batch.len();
-    let means = policy.mean.forward(&batch.obs, &mut scratch.ws).clone_owned();
-    log_probs(&policy.log_std, &means, &batch.actions, &mut scratch.log_probs);
+    let means = policy.net().forward(&batch.obs, &mut scratch.ws).clone_owned();
+    match policy {
+        Policy::Gaussian(g) => {
+            log_probs(&g.log_std, &means, &batch.actions, &mut scratch.log_probs)
+        }
+        Policy::Categorical(_) => {
+            let n = means.nrows();
+            scratch.log_probs.clear();
+            scratch.log_probs.extend(
+                means
+                    .as_slice()
+                    .chunks_exact(n)
+                    .zip(batch.actions.as_slice())
+                    .map(|(z, a)| CategoricalPolicy::log_prob(z, std::slice::from_ref(a))),
+            );
+        }
+    }
     scratch.advantages.clear();
     scratch.advantages.extend(batch.advantages.iter().map(|a| a.to_f64()).map(T::of));
     if settings.normalize_advantage && b > 1 {
@@ -129,21 +150,36 @@ pub fn policy_loss<T: Scalar>(
         let w = if active { -a * r / b as f64 } else { 0.0 };
         scratch.weights.push(T::of(w));
     }
-    grad.log_std.fill(T::zero());
-    log_prob_backward(
-        &policy.log_std,
-        &means,
-        &batch.actions,
-        &scratch.weights,
-        &mut scratch.dmean,
-        &mut grad.log_std,
-    );
-    // the entropy term: −c_ent·H, dH/ds_i = 1
-    for g in grad.log_std.iter_mut() {
-        *g -= T::of(settings.ent_coef);
-    }
-    policy.mean.backward(&batch.obs, &mut scratch.ws, &scratch.dmean, &mut grad.mean, false);
-    let entropy = policy.entropy().to_f64();
+    let entropy = match (policy, &mut *grad) {
+        (Policy::Gaussian(p), Policy::Gaussian(g)) => {
+            g.log_std.fill(T::zero());
+            log_prob_backward(
+                &p.log_std,
+                &means,
+                &batch.actions,
+                &scratch.weights,
+                &mut scratch.dmean,
+                &mut g.log_std,
+            );
+            // the entropy term: −c_ent·H, dH/ds_i = 1
+            for g in g.log_std.iter_mut() {
+                *g -= T::of(settings.ent_coef);
+            }
+            p.entropy().to_f64()
+        }
+        (Policy::Categorical(_), Policy::Categorical(_)) => {
+            CategoricalPolicy::backward(
+                &means,
+                &batch.actions,
+                &scratch.weights,
+                settings.ent_coef,
+                &mut scratch.dmean,
+            );
+            CategoricalPolicy::mean_entropy(&means)
+        }
+        _ => panic!("a policy's gradient is a policy of the same kind"),
+    };
+    policy.net().backward(&batch.obs, &mut scratch.ws, &scratch.dmean, grad.net_mut(), false);
     let surrogate = surrogate / b as f64;
     PolicyStats {
         surrogate,

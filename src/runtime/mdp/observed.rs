@@ -12,10 +12,10 @@
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
-use super::env::{Env, StepEnd};
-use super::mdp::{Mdp, Settings, Transition};
+use super::{Mdp, Settings, Transition};
 use crate::artifact::Artifact;
 use crate::error::{Error, ErrorKind, Result};
+use crate::runtime::env::{ActionSpace, Env, StepEnd};
 
 /// An environment whose observation is supplied from outside.
 #[derive(Clone, Debug)]
@@ -51,6 +51,12 @@ impl Env for Observed {
 
     fn observation(&self) -> &[f64] {
         &self.obs
+    }
+
+    /// Any next observation.
+    fn action_space(&self) -> ActionSpace {
+        let n = self.names.len();
+        ActionSpace::Box { low: vec![f64::NEG_INFINITY; n], high: vec![f64::INFINITY; n] }
     }
 
     /// Keeps the observation (set it before the reset: [`ObservedMdp::reset`] does).
@@ -120,11 +126,11 @@ mod tests {
     use rand::Rng;
 
     use super::*;
-    use crate::runtime::grid::Grid;
+    use crate::runtime::env::grid::Grid;
     use crate::runtime::mdp::Reward;
     use crate::span::Source;
 
-    const SPEC: &str = include_str!("../../fixtures/specs/grid.tl");
+    const SPEC: &str = include_str!("../../../fixtures/specs/grid.tl");
 
     fn artifact(flat: bool) -> Artifact {
         let spec = crate::load_spec(&Source::new("grid.tl", SPEC), &[]).unwrap();
