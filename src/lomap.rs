@@ -486,6 +486,17 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
     Ok((names, nfa))
 }
 
+/// A Lomap file as [`crate::artifact::Artifact::imported`] takes it (`tlc import`, and
+/// `import_lomap` in Python): one automaton named `lomap`, over the atoms of [`from_lomap`],
+/// determinised (at most `max_states` states).
+pub fn imported(
+    source: &Arc<Source>,
+    max_states: usize,
+) -> Result<Vec<(String, Vec<String>, Automaton)>> {
+    let (names, nfa) = from_lomap(source)?;
+    Ok(vec![("lomap".to_string(), names, Automaton::new(&nfa.determinize(max_states)?))])
+}
+
 /// The imported automaton over letters: letter bit i is the i-th smallest proposition bit.
 /// The other of the two places that touch letters. Errors are (JSON path, message).
 fn nfa_from_bitmaps(

@@ -17,7 +17,7 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 
 use tlc::artifact::Artifact;
-use tlc::automaton::{shortest_difference, Alphabet, Automaton, Monitor as TraceMonitor};
+use tlc::automaton::{shortest_difference, Alphabet, Monitor as TraceMonitor};
 use tlc::eval::{evaluate, Settings as EvalSettings, Trace};
 use tlc::logic::parse_override;
 use tlc::runtime::env::Env;
@@ -380,22 +380,9 @@ fn import_hoa(
     name: &str,
 ) -> PyResult<PyArtifact> {
     let source = Source::new(name, text);
-    let parsed = ok(tlc::hoa::parse_hoa(&source))?;
-    if parsed.is_empty() {
-        return Err(py_err(tlc::Error::new(
-            ErrorKind::BadHoa,
-            format!("{name}: no automaton (all aborted?)"),
-        )));
-    }
+    let parsed = ok(tlc::hoa::parse_nonempty(&source))?;
     let r = self::reading(reading)?;
-    let automata = parsed
-        .iter()
-        .enumerate()
-        .map(|(i, aut)| {
-            let dfa = ok(tlc::hoa::to_dfa(aut, r, bound(max_states)))?;
-            Ok((format!("automaton{i}"), aut.aps.clone(), Automaton::new(&dfa)))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
+    let automata = ok(tlc::hoa::imported(&parsed, r, bound(max_states)))?;
     Ok(PyArtifact::new(Artifact::imported(name, text, automata)))
 }
 
@@ -404,9 +391,7 @@ fn import_hoa(
 #[pyo3(signature = (text, *, max_states=None, name="<lomap>"))]
 fn import_lomap(text: &str, max_states: Option<usize>, name: &str) -> PyResult<PyArtifact> {
     let source = Source::new(name, text);
-    let (names, nfa) = ok(tlc::lomap::from_lomap(&source))?;
-    let dfa = ok(nfa.determinize(bound(max_states)))?;
-    let automata = vec![("lomap".to_string(), names, Automaton::new(&dfa))];
+    let automata = ok(tlc::lomap::imported(&source, bound(max_states)))?;
     Ok(PyArtifact::new(Artifact::imported(name, text, automata)))
 }
 

@@ -4,11 +4,13 @@
 mod ast;
 mod convert;
 mod emit;
+mod import;
 mod parse;
 
 pub use ast::*;
 pub use convert::{resolve, to_dfa, Reading};
 pub use emit::{label, quote, to_hoa};
+pub use import::{imported, parse_nonempty};
 pub use parse::*;
 
 /// Whether a text is HOA: after whitespace and comments, it starts with `HOA:`.
