@@ -16,9 +16,9 @@ use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
-use tlc::artifact::Artifact;
-use tlc::automaton::{shortest_difference, Alphabet, Monitor as TraceMonitor};
-use tlc::eval::{evaluate, Settings as EvalSettings, Trace};
+use tlc::artifact::{Artifact, Judgement};
+use tlc::automaton::{shortest_difference, Alphabet};
+use tlc::eval::{Settings as EvalSettings, Trace};
 use tlc::logic::parse_override;
 use tlc::runtime::env::Env;
 use tlc::runtime::grid::Grid;
@@ -485,21 +485,8 @@ fn check(
     let trace = Trace::new(columns, &rows);
     let t = ok(artifact.select_task(task))?;
     let compiled = &artifact.tasks[t.index()];
-    let judged = &artifact.tasks[compiled.composition_of.unwrap_or(t).index()];
-    let automata = artifact.automata();
-    let accepting =
-        ok(TraceMonitor::new(&automata, t.index()).run(&artifact.preds, &artifact.vars, &trace))?;
-    let accepted = *accepting.last().expect("a trajectory has a state");
-    let accepted_at = accepting.iter().position(|&a| a);
-    let (satisfied, robustness) = match &judged.formula {
-        Some(_) => {
-            let spec = ok(spec)?;
-            let spec_task = ok(spec.select_task(Some(&judged.name)))?;
-            let v = ok(evaluate(&spec, spec_task, &trace, EvalSettings { rho_max }))?;
-            (v.satisfied, Some(v.robustness))
-        }
-        None => (accepted, None),
-    };
+    let Judgement { satisfied, robustness, accepted, accepted_at } =
+        ok(artifact.judge(spec, t, &trace, EvalSettings { rho_max }))?;
     if accepted != satisfied {
         return Err(py_err(tlc::Error::new(
             ErrorKind::Internal,

@@ -5,11 +5,13 @@
 //! completeness and the stored flags and progress guards), reporting errors by JSON path.
 
 mod json;
+mod judge;
 
 use std::sync::Arc;
 
 use json::*;
 pub use json::{FORMAT, VERSION};
+pub use judge::Judgement;
 
 use crate::automaton::{
     compile_flat, compile_task, Automaton, Cube, Edge, Guard, TaskAutomaton, MAX_ATOMS,

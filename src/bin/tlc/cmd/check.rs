@@ -3,9 +3,8 @@
 
 use std::io::Write;
 
-use tlc::artifact::Artifact;
-use tlc::automaton::Monitor;
-use tlc::eval::{evaluate, Settings, Trace};
+use tlc::artifact::{Artifact, Judgement};
+use tlc::eval::{Settings, Trace};
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::CheckArgs;
@@ -63,26 +62,10 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
         }
     };
     let task = artifact.select_task(args.task.as_deref())?;
-    let compiled = &artifact.tasks[task.index()];
-    // A flat composition is judged by the evaluator through the task it composes.
-    let judged = &artifact.tasks[compiled.composition_of.unwrap_or(task).index()];
     let trace = Trace::from_csv(&read_source(trace_path)?)?;
-    let automata = artifact.automata();
-    let accepting =
-        Monitor::new(&automata, task.index()).run(&artifact.preds, &artifact.vars, &trace)?;
-    let accepted = *accepting.last().expect("a trajectory has a state");
-    let accepted_at = accepting.iter().position(|&a| a);
-    let name = &compiled.name;
-    // An imported automaton has no formula: only its verdict is known, not a robustness.
-    let (satisfied, robustness) = match &judged.formula {
-        Some(_) => {
-            let spec = spec?;
-            let spec_task = spec.select_task(Some(&judged.name))?;
-            let v = evaluate(&spec, spec_task, &trace, Settings { rho_max: args.rho_max })?;
-            (v.satisfied, Some(v.robustness))
-        }
-        None => (accepted, None),
-    };
+    let Judgement { satisfied, robustness, accepted, accepted_at } =
+        artifact.judge(spec, task, &trace, Settings { rho_max: args.rho_max })?;
+    let name = &artifact.tasks[task.index()].name;
     if accepted != satisfied {
         return Err(Error::new(
             ErrorKind::Internal,
