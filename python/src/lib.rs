@@ -154,14 +154,6 @@ impl PyArtifact {
             None => self.inner.below(self.inner.root.index()),
         })
     }
-
-    fn pred_names(&self) -> Vec<String> {
-        let a = &self.inner;
-        a.preds
-            .iter()
-            .map(|p| p.name.clone().unwrap_or_else(|| p.text(&|v| a.vars[v.index()].clone())))
-            .collect()
-    }
 }
 
 #[pymethods]
@@ -281,7 +273,7 @@ impl PyArtifact {
     /// The predicates: (name, text) pairs; the name is the text for an unnamed predicate.
     #[getter]
     fn predicates(&self) -> Vec<(String, String)> {
-        self.pred_names().into_iter().zip(self.inner.pred_texts.iter().cloned()).collect()
+        self.inner.pred_names().into_iter().zip(self.inner.pred_texts.iter().cloned()).collect()
     }
 
     /// The constants after overrides.
@@ -542,9 +534,8 @@ struct Report {
 
 impl Report {
     fn new(artifact: &Artifact, order: &[usize]) -> Report {
-        let a = PyArtifact { inner: Arc::new(artifact.clone()) };
         Report {
-            pred_names: a.pred_names(),
+            pred_names: artifact.pred_names(),
             task_names: order.iter().map(|&t| artifact.tasks[t].name.clone()).collect(),
         }
     }

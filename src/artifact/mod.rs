@@ -211,6 +211,16 @@ impl Artifact {
         crate::load_spec(&Source::new(name, text), &[])
     }
 
+    /// The predicates' names, by [`PredId`]: a predicate's own name, or its text over the
+    /// vars' names when it has none (as the runtime's plots and `info["literal"]` in Python
+    /// name them).
+    pub fn pred_names(&self) -> Vec<String> {
+        self.preds
+            .iter()
+            .map(|p| p.name.clone().unwrap_or_else(|| p.text(&|v| self.vars[v.index()].clone())))
+            .collect()
+    }
+
     /// The automata of every task, by [`TaskId`], as [`crate::automaton::Monitor`] reads them.
     pub fn automata(&self) -> Vec<TaskAutomaton> {
         self.tasks.iter().map(|t| t.automaton.clone()).collect()
