@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use tlc::runtime::env::Env;
-use tlc::runtime::observed::ObservedMdp;
+use tlc::runtime::mdp::observed::ObservedMdp;
 
 use crate::artifact::PyArtifact;
 use crate::errors::ok;

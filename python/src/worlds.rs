@@ -10,11 +10,12 @@ use rand::SeedableRng;
 
 use tlc::artifact::Artifact;
 
+use tlc::runtime::env::grid::{Grid, ACTIONS};
+use tlc::runtime::env::particle::Particle;
 use tlc::runtime::env::Env;
-use tlc::runtime::grid::{Grid, ACTIONS};
 use tlc::runtime::mdp::{Mdp, Transition};
-use tlc::runtime::particle::Particle;
-use tlc::runtime::train::grid_regions;
+use tlc::runtime::run::grid::grid_world;
+use tlc::runtime::run::ppo::particle_threshold;
 
 use crate::artifact::PyArtifact;
 use crate::errors::{ok, usage};
@@ -115,14 +116,7 @@ impl GridMdp {
         }
         let root = artifact.task_index(task)?;
         let s = settings(reward, gamma, w, rho_max, end_on_trap, horizon)?;
-        let regions = grid_regions(&artifact.inner, size);
-        if !(0..(size * size) as usize).any(|c| regions.iter().all(|r| !r.cells[c])) {
-            return Err(usage("every cell satisfies some predicate: no cell can be a start"));
-        }
-        let grid = Grid::new(size, |x, y| {
-            let c = (y as i64 * size + x as i64) as usize;
-            regions.iter().all(|r| !r.cells[c])
-        });
+        let (grid, _) = ok(grid_world(&artifact.inner, size))?;
         let mdp = ok(Mdp::new(grid, &artifact.inner, root, s))?;
         Ok(GridMdp { core: Core::new(mdp, &artifact.inner, one_hot, false) })
     }
@@ -187,11 +181,6 @@ impl GridMdp {
     }
 }
 
-/// The particle world's threshold: the spec's constant `th` (0.1 without one).
-fn threshold(artifact: &Artifact) -> f64 {
-    artifact.consts.iter().find(|(n, _)| n == "th").map_or(0.1, |&(_, v)| v)
-}
-
 #[allow(clippy::too_many_arguments)]
 fn particle_core(
     artifact: &Artifact,
@@ -207,7 +196,7 @@ fn particle_core(
 ) -> PyResult<Core<Particle>> {
     let root = ok(artifact.select_task(task))?.index();
     let s = settings(reward, gamma, w, rho_max, end_on_trap, horizon)?;
-    let mdp = ok(Mdp::new(ok(Particle::new(threshold(artifact)))?, artifact, root, s))?;
+    let mdp = ok(Mdp::new(ok(Particle::new(particle_threshold(artifact)))?, artifact, root, s))?;
     Ok(Core::new(mdp, artifact, one_hot, guidance))
 }
 

@@ -156,7 +156,8 @@ pub fn grid_regions(artifact: &Artifact, size: i64) -> Vec<plot::Region> {
     artifact
         .preds
         .iter()
-        .map(|p| {
+        .zip(artifact.pred_names())
+        .map(|(p, name)| {
             let cells = (0..size * size)
                 .map(|c| {
                     let (x, y) = ((c % size) as f64, (c / size) as f64);
@@ -168,13 +169,9 @@ pub fn grid_regions(artifact: &Artifact, size: i64) -> Vec<plot::Region> {
                     p.eval(&value).0
                 })
                 .collect();
-            plot::Region { name: pred_name(artifact, p), cells }
+            plot::Region { name, cells }
         })
         .collect()
-}
-
-fn pred_name(artifact: &Artifact, p: &crate::logic::Predicate) -> String {
-    p.name.clone().unwrap_or_else(|| p.text(&|v| artifact.vars[v.index()].clone()))
 }
 
 /// Trains on `artifact`'s task `root` and writes the run directory `out`, and, with `trace`,
@@ -206,7 +203,7 @@ pub fn train_grid(
         }
     }
     let mut tracer = trace.map(Tracer::create).transpose()?;
-    let pred_names: Vec<String> = artifact.preds.iter().map(|p| pred_name(artifact, p)).collect();
+    let pred_names = artifact.pred_names();
     let (q, rows) = qlearn::train(
         &mut mdp,
         &config.q,

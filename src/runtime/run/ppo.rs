@@ -60,7 +60,7 @@ pub const PARTICLE_HORIZON: usize = 150;
 pub const GRID_SIZE: i64 = 9;
 
 /// The threshold of the particle world: the artifact's constant `th`, 0.1 when it has none.
-fn threshold(artifact: &Artifact) -> f64 {
+pub fn particle_threshold(artifact: &Artifact) -> f64 {
     artifact.consts.iter().find(|(n, _)| n == "th").map_or(0.1, |&(_, v)| v)
 }
 
@@ -71,7 +71,8 @@ pub fn particle_trainer(
     artifact: &Artifact,
     root: usize,
 ) -> Result<PpoTrainer<Particle>> {
-    let env = Particle::new(threshold(artifact))?.relative_positions(config.relative_positions);
+    let env =
+        Particle::new(particle_threshold(artifact))?.relative_positions(config.relative_positions);
     trainer(config, env, World::Particle, artifact, root)
 }
 
