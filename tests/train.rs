@@ -387,3 +387,39 @@ fn evaluation_memory_does_not_grow_with_the_horizon() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("mdp.horizon: must be at most 100000"), "{err}");
 }
+
+/// PPO on the grid (`--learner ppo`, a categorical policy) through the command line: the run
+/// directory says its world and horizon, `tlc eval` reads it, and `--resume` with a new
+/// `--config` (only `iterations` raised) needs no `--fsa` (issue 26, row 8).
+#[test]
+fn ppo_runs_on_the_grid_and_resumes_with_a_new_config() {
+    let body = "iterations = 2\nepisodes_per_iteration = 2\npolicy_hidden = [8]\nvalue_hidden = [8]\ncheckpoint_every = 1\neval_episodes = 3\n";
+    let (cfg, more) = (config(body), config(&body.replace("iterations = 2", "iterations = 3")));
+    let out = dir("grid-ppo");
+    let mut args = vec!["train", "--env", "grid", "--learner", "ppo"];
+    args.extend(["--fsa", "fixtures/specs/grid.tl", "--config", cfg.to_str().unwrap()]);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = tlc(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    assert_eq!(read("world.txt"), "grid\n");
+    assert!(read("config.toml").contains("[mdp]") && read("config.toml").contains("horizon = 100"));
+    assert_eq!(read("metrics.csv").lines().count(), 1 + 2);
+    for png in ["learning_curve.png", "trajectories.png"] {
+        assert!(out.join(png).exists(), "{png}");
+    }
+    let o = tlc(&["eval", out.to_str().unwrap(), "--episodes", "3", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("\"success_rate\""));
+    let mut args = vec!["train", "--env", "grid", "--learner", "ppo", "--resume"];
+    args.extend(["--config", more.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = tlc(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read("metrics.csv").lines().count(), 1 + 3);
+    // the run is a grid run: resuming it as a particle run is refused
+    let mut args = vec!["train", "--env", "particle", "--resume", "--out", out.to_str().unwrap()];
+    args.extend(["--config", more.to_str().unwrap()]);
+    let o = tlc(&args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds a grid run"));
+}
