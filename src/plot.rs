@@ -1,6 +1,6 @@
-//! PNG plots of training runs (SPEC 9): learning curves (episode length mean ± std against
-//! policy updates, several runs on one figure), trajectories over the regions, and sub-policy
-//! arrow maps.
+//! PNG plots of training runs (SPEC 9): learning curves (episode length mean ± std and success
+//! rate against environment steps, several runs on one figure), trajectories over the regions,
+//! and sub-policy arrow maps.
 //!
 //! Text needs a TrueType font, found at run time (nothing is embedded or downloaded): the file
 //! `TLC_FONT` names, else DejaVu Sans or Liberation Sans where Debian, Fedora and macOS put
@@ -21,8 +21,21 @@ use crate::error::{Error, ErrorKind, Result};
 pub struct Curve {
     /// The legend entry.
     pub label: String,
-    /// (policy updates, episode length mean, its standard deviation), in update order.
-    pub points: Vec<(f64, f64, f64)>,
+    /// Its points, in the order of training.
+    pub points: Vec<CurvePoint>,
+}
+
+/// A point of a learning curve: the episodes that ended in one window of training.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// Environment steps so far (every learner's common axis).
+    pub env_steps: f64,
+    /// The episodes' mean length.
+    pub length_mean: f64,
+    /// Its standard deviation.
+    pub length_std: f64,
+    /// The fraction that succeeded.
+    pub success: f64,
 }
 
 /// A region drawn under trajectories and arrows: a name and the cells where it holds.
@@ -132,69 +145,81 @@ fn text<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// Episode length mean ± std against policy updates, one curve per run (the paper's
-/// Figures 6 and 7).
+/// Learning curves against environment steps, one curve per run: episode length mean ± std
+/// above (the paper's Figures 6 and 7), the success rate below, so that episodes cut short by
+/// a trap do not pass for learning.
 pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<()> {
-    learning_curves_over(path, title, "policy updates", curves)
-}
-
-/// [`learning_curves`] with the x axis named `x_name` (a PPO run's `updates` are its
-/// iterations).
-pub fn learning_curves_over(
-    path: &Path,
-    title: &str,
-    x_name: &str,
-    curves: &[Curve],
-) -> Result<()> {
-    let points = curves.iter().flat_map(|c| &c.points).filter(|p| p.1.is_finite());
-    let (x_max, y_max) =
-        points.fold((1.0f64, 1.0f64), |(x, y), p| (x.max(p.0), y.max(p.1 + p.2.max(0.0))));
-    render(path, (900, 560), |root| {
+    let finite = |p: &&CurvePoint| p.length_mean.is_finite();
+    let points = curves.iter().flat_map(|c| &c.points).filter(finite);
+    let (x_max, y_max) = points.fold((1.0f64, 1.0f64), |(x, y), p| {
+        (x.max(p.env_steps), y.max(p.length_mean + p.length_std.max(0.0)))
+    });
+    render(path, (900, 760), |root| {
         let font = has_font();
-        let mut builder = ChartBuilder::on(root);
-        // room on the right for the last x label, which is centred on the axis's end
-        builder.margin(15).margin_right(45);
-        if font {
-            builder.caption(title, (FONT, 22)).x_label_area_size(45).y_label_area_size(60);
-        }
-        let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_max * 1.05).map_err(text)?;
-        let mut mesh = chart.configure_mesh();
-        if font {
-            mesh.x_desc(x_name).y_desc("episode length").label_style((FONT, 15));
-            // updates and lengths are counts: integer labels (`20000`, not `20000.0`)
-            mesh.x_label_formatter(&|v| format!("{v:.0}"));
-            mesh.y_label_formatter(&|v| format!("{v:.0}"));
-        } else {
-            mesh.x_labels(0).y_labels(0);
-        }
-        mesh.draw().map_err(text)?;
-        for (i, curve) in curves.iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
-            let pts: Vec<(f64, f64, f64)> =
-                curve.points.iter().copied().filter(|p| p.1.is_finite()).collect();
-            let band: Vec<(f64, f64)> = pts
-                .iter()
-                .map(|p| (p.0, p.1 + p.2))
-                .chain(pts.iter().rev().map(|p| (p.0, (p.1 - p.2).max(0.0))))
-                .collect();
-            chart.draw_series([Polygon::new(band, color.mix(0.18))]).map_err(text)?;
-            let series = chart
-                .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), color.stroke_width(2)))
-                .map_err(text)?;
+        let (top, bottom) = root.split_vertically(470);
+        for (panel, area) in [(0, &top), (1, &bottom)] {
+            let mut builder = ChartBuilder::on(area);
+            // room on the right for the last x label, which is centred on the axis's end
+            builder.margin(15).margin_right(45);
             if font {
-                series.label(curve.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                if panel == 0 {
+                    builder.caption(title, (FONT, 22));
+                }
+                builder.x_label_area_size(45).y_label_area_size(60);
             }
-        }
-        if font && !curves.is_empty() {
-            chart
-                .configure_series_labels()
-                .label_font((FONT, 15))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(text)?;
+            let y_top = if panel == 0 { y_max * 1.05 } else { 1.05 };
+            let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_top).map_err(text)?;
+            let mut mesh = chart.configure_mesh();
+            if font {
+                let y_name = if panel == 0 { "episode length" } else { "success rate" };
+                mesh.x_desc("environment steps").y_desc(y_name).label_style((FONT, 15));
+                // steps and lengths are counts: integer labels (`20000`, not `20000.0`)
+                mesh.x_label_formatter(&|v| format!("{v:.0}"));
+                if panel == 0 {
+                    mesh.y_label_formatter(&|v| format!("{v:.0}"));
+                } else {
+                    mesh.y_label_formatter(&|v| format!("{v:.1}"));
+                }
+            } else {
+                mesh.x_labels(0).y_labels(0);
+            }
+            mesh.draw().map_err(text)?;
+            for (i, curve) in curves.iter().enumerate() {
+                let color = PALETTE[i % PALETTE.len()];
+                let pts: Vec<CurvePoint> =
+                    curve.points.iter().copied().filter(|p| finite(&p)).collect();
+                let line: Vec<(f64, f64)> =
+                    if panel == 0 {
+                        let band: Vec<(f64, f64)> =
+                            pts.iter()
+                                .map(|p| (p.env_steps, p.length_mean + p.length_std))
+                                .chain(pts.iter().rev().map(|p| {
+                                    (p.env_steps, (p.length_mean - p.length_std).max(0.0))
+                                }))
+                                .collect();
+                        chart.draw_series([Polygon::new(band, color.mix(0.18))]).map_err(text)?;
+                        pts.iter().map(|p| (p.env_steps, p.length_mean)).collect()
+                    } else {
+                        pts.iter().map(|p| (p.env_steps, p.success)).collect()
+                    };
+                let series = chart
+                    .draw_series(LineSeries::new(line, color.stroke_width(2)))
+                    .map_err(text)?;
+                if font && panel == 0 {
+                    series.label(curve.label.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
+            if font && panel == 0 && !curves.is_empty() {
+                chart
+                    .configure_series_labels()
+                    .label_font((FONT, 15))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(text)?;
+            }
         }
         Ok(())
     })
@@ -386,10 +411,18 @@ pub fn pool(label: &str, curves: &[Curve]) -> Curve {
     let points = (0..len)
         .map(|i| {
             let n = curves.len() as f64;
-            let mean = curves.iter().map(|c| c.points[i].1).sum::<f64>() / n;
-            let second = curves.iter().map(|c| c.points[i].2.powi(2) + c.points[i].1.powi(2));
+            let at = |c: &Curve| c.points[i];
+            let mean = curves.iter().map(|c| at(c).length_mean).sum::<f64>() / n;
+            let second =
+                curves.iter().map(|c| at(c).length_std.powi(2) + at(c).length_mean.powi(2));
             let var = second.sum::<f64>() / n - mean * mean;
-            (curves[0].points[i].0, mean, var.max(0.0).sqrt())
+            let steps = curves.iter().map(|c| at(c).env_steps).sum::<f64>() / n;
+            CurvePoint {
+                env_steps: steps,
+                length_mean: mean,
+                length_std: var.max(0.0).sqrt(),
+                success: curves.iter().map(|c| at(c).success).sum::<f64>() / n,
+            }
         })
         .collect();
     Curve { label: label.to_string(), points }

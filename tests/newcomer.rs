@@ -57,23 +57,27 @@ fn eval_of_a_grid_run_says_it_is_for_ppo_runs() {
     assert!(err.contains("summary.json") && !err.contains("unknown field"), "{err}");
 }
 
+/// Every learner's metrics have environment steps, the axis of every learning curve: a
+/// Q-learning run and a PPO run go on one figure (they once did not share an axis, and were
+/// refused).
 #[test]
-fn plot_refuses_to_mix_grid_and_ppo_runs() {
+fn plot_draws_q_learning_and_ppo_runs_on_one_axis() {
     let d = scratch("mix");
     let (grid, _) = grid_run(&d, "fixtures/specs/grid.tl");
-    // a PPO run directory: its metrics count iterations (only the kind matters here)
+    // a PPO run directory: its metrics are what matter here
     let ppo = d.join("ppo");
     std::fs::create_dir_all(&ppo).unwrap();
     std::fs::copy(grid.join("metrics.csv"), ppo.join("metrics.csv")).unwrap();
     std::fs::write(ppo.join("checkpoint.json"), "{}").unwrap();
     let out = d.join("mixed.png");
     let o = tlc(&["plot", s(&grid), s(&ppo), "-o", s(&out)]);
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("do not share an axis") && err.contains("separate figures"), "{err}");
-    assert!(!out.exists());
-    let o = tlc(&["plot", s(&ppo), "-o", s(&out)]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&out).unwrap().starts_with(b"\x89PNG"));
+    // a metrics file without the common axis is refused by name
+    std::fs::write(ppo.join("metrics.csv"), "updates,episode_length_mean\n1,2\n").unwrap();
+    let o = tlc(&["plot", s(&ppo), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no column `env_steps`"));
 }
 
 /// The README's config listings are the defaults, field for field: the grid's (after "Every

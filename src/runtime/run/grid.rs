@@ -277,12 +277,13 @@ pub fn train_grid(
     let panels: Vec<plot::ArrowPanel> = tuples
         .iter()
         .map(|tuple| plot::ArrowPanel {
+            // automaton states, not truth values: `phi1 in q1`
             title: names
                 .iter()
                 .zip(tuple)
-                .map(|(n, q)| format!("{n}={q}"))
+                .map(|(n, q)| format!("{n} in q{q}"))
                 .collect::<Vec<_>>()
-                .join(" "),
+                .join(", "),
             actions: (0..config.size * config.size)
                 .map(|c| q.greedy(q.index(c as usize, tuple)))
                 .collect(),

@@ -13,7 +13,12 @@ pub fn curve(label: &str, rows: &[MetricsRow]) -> plot::Curve {
         label: label.to_string(),
         points: rows
             .iter()
-            .map(|r| (r.updates as f64, r.episode_length_mean, r.episode_length_std))
+            .map(|r| plot::CurvePoint {
+                env_steps: r.env_steps as f64,
+                length_mean: r.episode_length_mean,
+                length_std: r.episode_length_std,
+                success: r.success_fraction,
+            })
             .collect(),
     }
 }
@@ -35,8 +40,12 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
     let column = |name: &str| {
         header.iter().position(|h| *h == name).ok_or_else(|| bad(1, format!("no column `{name}`")))
     };
-    let (u, m, s) =
-        (column("updates")?, column("episode_length_mean")?, column("episode_length_std")?);
+    let (steps, mean, std, success) = (
+        column("env_steps")?,
+        column("episode_length_mean")?,
+        column("episode_length_std")?,
+        column("success_fraction")?,
+    );
     let mut points = Vec::new();
     for (i, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
@@ -45,7 +54,12 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
                 bad(i + 2, format!("`{}` is not a number", cells.get(c).unwrap_or(&"")))
             })
         };
-        points.push((num(u)?, num(m)?, num(s)?));
+        points.push(plot::CurvePoint {
+            env_steps: num(steps)?,
+            length_mean: num(mean)?,
+            length_std: num(std)?,
+            success: num(success)?,
+        });
     }
     let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let label = match run_kind(dir) {
@@ -55,18 +69,17 @@ pub fn read_curve(dir: &Path) -> Result<plot::Curve> {
     Ok(plot::Curve { label, points })
 }
 
-/// Which learner wrote a run directory: its metrics' `updates` count Q-learning updates or
-/// PPO iterations, which do not share an axis.
+/// Which learner wrote a run directory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunKind {
-    /// A Q-learning run: `updates` are Q-learning updates.
+    /// A Q-learning run (`qtable.json`).
     QLearning,
-    /// A particle run (PPO): `updates` are iterations.
+    /// A PPO run (`checkpoint.json`).
     Ppo,
 }
 
 impl RunKind {
-    /// The learner of the run in `dir`: PPO runs hold `checkpoint.json`, grid runs
+    /// The learner of the run in `dir`: PPO runs hold `checkpoint.json`, Q-learning runs
     /// `qtable.json`; `None` for neither.
     pub fn of(dir: &Path) -> Option<RunKind> {
         if dir.join("checkpoint.json").exists() {
@@ -75,14 +88,6 @@ impl RunKind {
             Some(RunKind::QLearning)
         } else {
             None
-        }
-    }
-
-    /// The name of the learning curve's x axis.
-    pub fn x_axis(self) -> &'static str {
-        match self {
-            RunKind::QLearning => "policy updates (Q-learning)",
-            RunKind::Ppo => "PPO iterations",
         }
     }
 }

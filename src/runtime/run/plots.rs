@@ -3,13 +3,13 @@
 
 use std::path::Path;
 
-use super::metrics::{read_curve, RunKind};
+use super::metrics::read_curve;
 use super::ppo::{open_run, OpenRun, GRID_SIZE};
 use crate::error::Result;
 use crate::plot::{self, Disc, PlanePanel};
 use crate::runtime::env::particle::{Particle, REGION_RADIUS, SUB_NAMES};
 
-/// How many evaluation episodes `trajectories.png` draws.
+/// The most evaluation episodes `trajectories.png` draws.
 pub const TRAJECTORIES: usize = 6;
 
 /// Writes `learning_curve.png` and `trajectories.png` (the first evaluation episodes, the
@@ -17,12 +17,14 @@ pub const TRAJECTORIES: usize = 6;
 pub fn write(dir: &Path) -> Result<()> {
     let curve = read_curve(dir)?;
     let title = curve.label.clone();
-    let x_name = RunKind::Ppo.x_axis();
-    plot::learning_curves_over(&dir.join("learning_curve.png"), &title, x_name, &[curve])?;
-    match open_run(dir)? {
+    plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])?;
+    let run = open_run(dir)?;
+    // the evaluation episodes, as many as summary.json has, at most TRAJECTORIES
+    let shown = TRAJECTORIES.min(run.config().eval_episodes);
+    match run {
         OpenRun::Particle(mut trainer) => {
             let th = trainer.env().th();
-            let panels: Vec<PlanePanel> = (0..TRAJECTORIES)
+            let panels: Vec<PlanePanel> = (0..shown)
                 .map(|e| {
                     let t = trainer.record(e);
                     let env: &Particle = trainer.env();
@@ -60,7 +62,7 @@ pub fn write(dir: &Path) -> Result<()> {
         OpenRun::Grid(mut trainer) => {
             let artifact = super::ppo::load_run(dir)?.2;
             let regions = super::grid::grid_regions(&artifact, GRID_SIZE);
-            let paths: Vec<Vec<(i64, i64)>> = (0..TRAJECTORIES)
+            let paths: Vec<Vec<(i64, i64)>> = (0..shown)
                 .map(|e| {
                     let t = trainer.record(e);
                     t.observations.iter().map(|o| (o[0] as i64, o[1] as i64)).collect()

@@ -280,6 +280,14 @@ pub enum OpenRun {
 }
 
 impl OpenRun {
+    /// The run's config.
+    pub fn config(&self) -> &PpoConfig {
+        match self {
+            OpenRun::Grid(t) => t.config(),
+            OpenRun::Particle(t) => t.config(),
+        }
+    }
+
     /// Evaluates over `episodes` episodes of the deterministic policy.
     pub fn evaluate(&mut self, episodes: usize) -> PpoSummary {
         match self {

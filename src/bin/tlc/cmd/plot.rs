@@ -1,9 +1,10 @@
-//! `tlc plot`: the learning curves of several runs on one figure.
+//! `tlc plot`: the learning curves of several runs on one figure, against environment steps
+//! (the axis every learner shares, so Q-learning and PPO runs may be drawn together).
 
 use std::path::Path;
 
 use tlc::plot::{pool, Curve};
-use tlc::runtime::run::metrics::{read_curve, run_kind, RunKind};
+use tlc::runtime::run::metrics::{read_curve, run_kind};
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::PlotArgs;
@@ -11,7 +12,6 @@ use crate::Outcome;
 
 pub fn run(args: &PlotArgs) -> Result<Outcome> {
     refuse_non_png(Path::new(&args.output), args.force)?;
-    let x_name = axis(&args.runs)?;
     let runs = args
         .runs
         .iter()
@@ -33,7 +33,7 @@ pub fn run(args: &PlotArgs) -> Result<Outcome> {
     } else {
         runs.into_iter().map(|(_, c)| c).collect()
     };
-    tlc::plot::learning_curves_over(Path::new(&args.output), &args.title, x_name, &curves)?;
+    tlc::plot::learning_curves(Path::new(&args.output), &args.title, &curves)?;
     Ok(Outcome::Yes)
 }
 
@@ -56,26 +56,4 @@ fn refuse_non_png(path: &Path, force: bool) -> Result<()> {
     .with_help(
         "choose another -o (the default is learning_curves.png), or pass --force to replace it",
     ))
-}
-
-/// The x axis of the runs' curves: grid runs count Q-learning updates and PPO runs
-/// iterations, so a figure that mixes them is refused.
-fn axis(runs: &[String]) -> Result<&'static str> {
-    let kinds: Vec<(&String, Option<RunKind>)> =
-        runs.iter().map(|d| (d, RunKind::of(Path::new(d)))).collect();
-    let grid = kinds.iter().find(|k| k.1 == Some(RunKind::QLearning));
-    let ppo = kinds.iter().find(|k| k.1 == Some(RunKind::Ppo));
-    match (grid, ppo) {
-        (Some(g), Some(p)) => Err(Error::new(
-            ErrorKind::Usage,
-            format!(
-                "`{}` is a grid run (x: Q-learning updates) and `{}` a PPO run (x: iterations): their curves do not share an axis",
-                g.0, p.0
-            ),
-        )
-        .with_help("plot the grid runs and the PPO runs in separate figures")),
-        (None, Some(_)) => Ok(RunKind::Ppo.x_axis()),
-        (Some(_), None) => Ok(RunKind::QLearning.x_axis()),
-        (None, None) => Ok("policy updates"),
-    }
 }
