@@ -43,7 +43,7 @@ pub(crate) fn settings(
     if horizon == 0 {
         return Err(usage("horizon must be positive"));
     }
-    Ok(Settings { w, rho_max, end_on_trap, horizon, reward })
+    Ok(Settings { w, rho_max, end_on_trap, horizon, reward, discount: gamma })
 }
 
 /// What every augmented MDP reports beside the observation.

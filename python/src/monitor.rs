@@ -47,6 +47,8 @@ pub(crate) struct Monitor {
     one_hot: bool,
     guidance: bool,
     f32: bool,
+    /// A var that is not finite ends the episode as a failure instead of raising.
+    fail_on_non_finite: bool,
     values: Vec<f64>,
     joined: Vec<f64>,
     /// The dense literals as Python strings, by predicate: (positive, negative).
@@ -97,7 +99,7 @@ impl Monitor {
     #[new]
     #[pyo3(signature = (artifact, names, *, task=None, reward="paper", gamma=0.99, w=0.2,
         rho_max=100.0, end_on_trap=true, horizon=usize::MAX, one_hot=true, guidance=false,
-        float32=false))]
+        float32=false, fail_on_non_finite=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -113,6 +115,7 @@ impl Monitor {
         one_hot: bool,
         guidance: bool,
         float32: bool,
+        fail_on_non_finite: bool,
     ) -> PyResult<Monitor> {
         let root = artifact.task_index(task)?;
         let s = settings(reward, gamma, w, rho_max, end_on_trap, horizon)?;
@@ -129,6 +132,7 @@ impl Monitor {
             one_hot,
             guidance,
             f32: float32,
+            fail_on_non_finite,
             values: Vec::new(),
             joined: Vec::new(),
             literals,
@@ -164,7 +168,7 @@ impl Monitor {
         join: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, f64, bool, bool)> {
         read_values(obs, &mut self.values)?;
-        let t = ok(self.inner.step(&self.values))?;
+        let t = ok(self.inner.step(&self.values, self.fail_on_non_finite))?;
         let mdp = self.inner.mdp();
         info.set_item(intern!(py, "states_before"), mdp.previous_automaton_states())?;
         info.set_item(intern!(py, "states"), mdp.automaton_states())?;

@@ -31,6 +31,9 @@ struct Core<E: Env> {
     buf: Vec<f64>,
     /// The episode ended at the last step (the vector environment resets it at the next).
     done: bool,
+    /// Whether an episode was started: a step before the first reset (or after unpickling)
+    /// would read automata that never read s_0.
+    started: bool,
 }
 
 impl<E: Env> Core<E> {
@@ -44,6 +47,7 @@ impl<E: Env> Core<E> {
             guidance,
             buf: Vec::new(),
             done: false,
+            started: false,
         };
         core.observe();
         core
@@ -68,10 +72,20 @@ impl<E: Env> Core<E> {
         PyArray1::from_vec(py, v)
     }
 
-    fn reset_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// The info of a reset, which starts an episode.
+    fn reset_info<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.started = true;
         let d = PyDict::new(py);
         d.set_item("states", self.mdp.automaton_states().to_vec())?;
         Ok(d)
+    }
+
+    /// An error unless an episode was started.
+    fn check_started(&self) -> PyResult<()> {
+        if self.started {
+            return Ok(());
+        }
+        Err(usage("step() before reset(): call reset() first (a copied or unpickled environment must be reset too)"))
     }
 
     fn step_out<'py>(&mut self, py: Python<'py>, t: &Transition) -> PyResult<StepOut<'py>> {
@@ -152,6 +166,7 @@ impl GridMdp {
         if action >= ACTIONS {
             return Err(usage(format!("action {action}: the grid's actions are 0..=4")));
         }
+        self.core.check_started()?;
         let t = self.core.mdp.step(&action, &mut self.core.rng);
         self.core.step_out(py, &t)
     }
@@ -202,7 +217,8 @@ fn particle_core(
 
 fn action2(a: &[f64]) -> PyResult<[f64; 2]> {
     match a {
-        [x, y] => Ok([*x, *y]),
+        [x, y] if x.is_finite() && y.is_finite() => Ok([*x, *y]),
+        [x, y] => Err(usage(format!("the action ({x}, {y}) is not finite"))),
         _ => Err(usage(format!("an action of {} values; the particle's has 2", a.len()))),
     }
 }
@@ -268,6 +284,7 @@ impl ParticleMdp {
         action: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<StepOut<'py>> {
         let a = action2(action.as_slice()?)?;
+        self.core.check_started()?;
         let t = self.core.mdp.step(&a, &mut self.core.rng);
         self.core.step_out(py, &t)
     }
@@ -377,6 +394,7 @@ impl ParticleVec {
                 e.seed(s);
                 e.mdp.reset(&mut e.rng);
                 e.done = false;
+                e.started = true;
                 out.extend(e.observe().iter().map(|&x| x as f32));
             }
             out
@@ -421,6 +439,18 @@ impl ParticleVec {
         } else {
             return Err(usage("actions must be a float32 or float64 array of shape (num_envs, 2)"));
         }
+        if let Some(i) = self.actions.iter().position(|x| !x.is_finite()) {
+            return Err(usage(format!(
+                "the action of sub-environment {} is not finite ({})",
+                i / 2,
+                self.actions[i]
+            )));
+        }
+        if let Some(i) = self.envs.iter().position(|e| !e.started) {
+            return Err(usage(format!(
+                "step() before reset(): sub-environment {i} has no episode; call reset() first"
+            )));
+        }
         let size = self.obs_size;
         // The results are written in place into new arrays that nothing else sees yet.
         let obs = PyArray2::<f32>::zeros(py, [n, size], false);
@@ -447,6 +477,7 @@ impl ParticleVec {
                 if e.done {
                     e.mdp.reset(&mut e.rng);
                     e.done = false;
+                    e.started = true;
                 } else {
                     let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
                     r[i] = t.reward;

@@ -241,3 +241,100 @@ def test_wrapper_pickles_and_steps_the_same():
         ra = env.step(action)
         rb = clone.step(action)
         assert ra[0].tolist() == rb[0].tolist() and ra[1:4] == rb[1:4] and ra[4] == rb[4]
+
+
+class Rising(gymnasium.Env):
+    """x grows by 0.1 a step; from `nan_at` on, the observation is NaN (a simulator blow-up)."""
+
+    def __init__(self, nan_at: Optional[int] = None) -> None:
+        self.observation_space = spaces.Box(-np.inf, np.inf, (1,), dtype=np.float64)
+        self.action_space = spaces.Discrete(1)
+        self.nan_at = nan_at
+        self.t = 0
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        super().reset(seed=seed)
+        self.t = 0
+        return np.array([0.0]), {}
+
+    def step(self, action):
+        self.t += 1
+        x = np.nan if self.nan_at is not None and self.t >= self.nan_at else 0.1 * self.t
+        return np.array([x]), 0.0, False, False, {}
+
+
+@pytest.mark.parametrize("reward", REWARDS)
+def test_a_nan_observation_is_an_error_or_a_failure_never_a_reward(reward):
+    """Issue 26, row 2: a NaN step once paid +100 (`F (x > 1.5)`) or counted as success
+    (`F !(x < 5)`)."""
+    for spec in ["var x; task main = F (x > 1.5);", "var x; task main = F !(x < 5);"]:
+        env = tlc.gym.TemporalLogicWrapper(Rising(nan_at=3), spec, variables={"x": 0}, reward=reward)
+        env.reset(seed=0)
+        env.step(0)
+        env.step(0)
+        with pytest.raises(tlc.TraceError, match=r"`x` is NaN at step 3"):
+            env.step(0)
+        failing = tlc.gym.TemporalLogicWrapper(
+            Rising(nan_at=3), spec, variables={"x": 0}, reward=reward, on_non_finite="fail"
+        )
+        failing.reset(seed=0)
+        rewards = [failing.step(0)[1] for _ in range(2)]
+        _, r, terminated, _, info = failing.step(0)
+        assert terminated and not info["success"]
+        assert r < min(rewards) and r < -1.0, (r, rewards)
+    with pytest.raises(tlc.UsageError, match="on_non_finite"):
+        tlc.gym.TemporalLogicWrapper(Rising(), spec, variables={"x": 0}, on_non_finite="ignore")
+
+
+@pytest.mark.parametrize("reward", REWARDS)
+def test_every_step_is_bounded_whatever_the_horizon(reward):
+    """Issue 26, row 3: the trap paid -1.8e21 with the defaults (no horizon: 2^64 steps).
+    Now the bound is R·min(horizon, 1/(1 - gamma)) + 1, and a TimeLimit is the horizon."""
+    spec = "var x; task main = !(x > 0.15) U (x > 0.5);"
+    for horizon in [None, 500, 10**9]:
+        env = tlc.gym.TemporalLogicWrapper(Rising(), spec, variables={"x": 0}, reward=reward, horizon=horizon)
+        env.reset(seed=0)
+        worst = 0.0
+        for _ in range(10):
+            _, r, terminated, truncated, _ = env.step(0)
+            worst = min(worst, r)
+            if terminated or truncated:
+                break
+        assert terminated, "x passes 0.15 before 0.5: the trap ends the episode"
+        # flat, rho_max 100, gamma 0.99: at most 100 * 100 + 1
+        assert -(100 * 100 + 1) - 1e-6 <= worst < -1.0, (horizon, worst)
+    if "tlc-test/Rising-v0" not in gymnasium.registry:
+        gymnasium.register("tlc-test/Rising-v0", entry_point=Rising, max_episode_steps=7)
+    # the TimeLimit is the horizon: the trap outweighs at most 7 steps
+    env = tlc.gym.TemporalLogicWrapper(gymnasium.make("tlc-test/Rising-v0"), spec, variables={"x": 0})
+    env.reset(seed=0)
+    rewards = [env.step(0)[1], env.step(0)[1]]
+    assert rewards[1] == -(100 * 7 + 1), rewards
+
+
+def test_an_env_stepped_before_reset_raises():
+    """Issue 26, row 4: stepping before reset (or a copy mid-episode) reported success."""
+    import copy
+
+    with pytest.raises(tlc.UsageError, match="before reset"):
+        tlc.envs.ParticleEnv().step(np.zeros(2))
+    with pytest.raises(tlc.UsageError, match="before reset"):
+        tlc.envs.GridEnv().step(0)
+    env = tlc.envs.ParticleEnv()
+    env.reset(seed=1)
+    env.step(np.zeros(2))
+    with pytest.raises(tlc.UsageError, match="before reset"):
+        copy.deepcopy(env).step(np.zeros(2))
+    with pytest.raises(tlc.UsageError, match="not finite"):
+        env.step(np.array([np.nan, 0.0]))
+    vec = tlc.gym.make_vec("tlc/Particle-v0", num_envs=4)
+    with pytest.raises(tlc.UsageError, match="before reset"):
+        vec.step(np.zeros((4, 2)))
+    vec.reset(seed=0)
+    for bad in [np.zeros((2, 4)), np.zeros(8)]:
+        with pytest.raises(tlc.UsageError, match="shape"):
+            vec.step(bad)
+    with pytest.raises(tlc.UsageError, match="not finite"):
+        vec.step(np.full((4, 2), np.nan))
+    with pytest.raises(tlc.UsageError, match="num_envs"):
+        tlc.gym.make_vec("tlc/Particle-v0", num_envs=-1)

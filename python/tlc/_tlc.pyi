@@ -141,7 +141,9 @@ class Monitor:
     ``obs`` holds one value per name of ``names`` (spec vars bind by name; a float64 or float32
     array is read in place). The observation handed on is ``obs`` (or ``join``) followed by the
     automaton states and, with ``guidance``, ρ of the dense term and its gradient, as float32
-    with ``float32=True`` (else float64).
+    with ``float32=True`` (else float64). A var that is not finite raises ``TraceError``
+    (naming it and the step), or with ``fail_on_non_finite`` ends the episode as a failure
+    that pays what the trap pays.
     """
 
     def __new__(
@@ -159,6 +161,7 @@ class Monitor:
         one_hot: bool = True,
         guidance: bool = False,
         float32: bool = False,
+        fail_on_non_finite: bool = False,
     ) -> Monitor: ...
     def reset(
         self, obs: Any, info: Dict[str, Any], join: Any = None

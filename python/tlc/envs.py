@@ -241,7 +241,10 @@ class ParticleEnv(_TlcEnv):
         return self._mdp.reset(self._rust_seed(seed))
 
     def step(self, action: Any):
-        return self._mdp.step(np.asarray(action, dtype=np.float64).reshape(-1))
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (2,):
+            raise _tlc.UsageError(f"error: an action of shape {a.shape}; the particle's is (2,)")
+        return self._mdp.step(a)
 
     def layout(self):
         """The region centres (R1, R2, R3) and sub-region centres (r11 … r32) of the episode."""

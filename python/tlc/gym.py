@@ -56,7 +56,14 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
     the dense term and its gradient; the observation space says so. The episode is terminated
     when the environment says so, when the root accepts (``info["success"]``), or, with
     ``end_on_trap``, when the root enters its trap; it is truncated by the environment or at
-    ``horizon`` steps (default: never). ``info`` holds ``states_before``, ``states``,
+    ``horizon`` steps (default: the ``max_episode_steps`` of the environment's spec, as a
+    ``TimeLimit`` applies it; none without one). Every step's reward is bounded by a constant
+    that does not grow with the horizon: the trap pays −(R·min(horizon, 1/(1 − gamma)) + 1)
+    with ``reward="paper"`` (R = ``rho_max`` flat, ``w·rho_max`` hierarchical), and the
+    shaped rewards are bounded by their potential's range. A var that is not finite (a
+    simulator's NaN) raises :class:`tlc.TraceError` naming it and the step; with
+    ``on_non_finite="fail"`` it ends the episode as a failure instead, paid as the trap.
+    ``info`` holds ``states_before``, ``states``,
     ``root_edge``, ``sparse``, ``dense`` and ``literal``: the numbers of
     ``tlc train --trace-rewards``. An environment whose observation is not a 1-D ``Box`` gets a
     ``Dict`` observation ``{"observation": ..., "automaton": ...}`` (callable ``variables``
@@ -78,10 +85,20 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         w: float = 0.2,
         rho_max: float = 100.0,
         horizon: Optional[int] = None,
+        on_non_finite: str = "raise",
     ) -> None:
         super().__init__(env)
         if artifact is None:
             raise _tlc.UsageError("error: the wrapper needs an artifact or a spec")
+        if on_non_finite not in ("raise", "fail"):
+            raise _tlc.UsageError(
+                f"error: on_non_finite={on_non_finite!r}: use \"raise\" or \"fail\""
+            )
+        if horizon is None:
+            spec = getattr(env, "spec", None)
+            limit = getattr(spec, "max_episode_steps", None)
+            if limit is not None:
+                horizon = int(limit)
         self.artifact = resolve_artifact(artifact)
         self._settings = dict(
             task=task,
@@ -92,6 +109,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
             end_on_trap=end_on_trap,
             one_hot=one_hot,
             guidance=guidance,
+            fail_on_non_finite=on_non_finite == "fail",
         )
         self._horizon = horizon
         self.variables = variables
@@ -250,6 +268,8 @@ class ParticleVectorEnv(VectorEnv):
         kwargs.pop("self")
         kwargs.pop("__class__", None)
         self._kwargs = kwargs
+        if not isinstance(num_envs, (int, np.integer)) or int(num_envs) < 1:
+            raise _tlc.UsageError(f"error: num_envs={num_envs!r}: it must be a positive integer")
         art = resolve_artifact(
             spec, artifact, flat=flat, set=set, default=_tlc.PARTICLE_SPEC, default_name="particle.tl"
         )
@@ -297,7 +317,12 @@ class ParticleVectorEnv(VectorEnv):
     def step(self, actions: Any):
         a = actions
         if not (type(a) is np.ndarray and a.dtype in _FLOATS and a.shape == self._shape):
-            a = np.asarray(a, dtype=np.float64).reshape(self._shape)
+            a = np.asarray(a, dtype=np.float64)
+            if a.shape != self._shape:
+                raise _tlc.UsageError(
+                    f"error: actions of shape {a.shape}, where the {self.num_envs} particle"
+                    f" worlds take {self._shape}"
+                )
         obs, rewards, terminated, truncated, success = self._vec.step(a)
         return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
 

@@ -134,10 +134,6 @@ impl QTable {
         &self.values[state * self.actions..(state + 1) * self.actions]
     }
 
-    fn values_mut(&mut self, state: usize) -> &mut [f64] {
-        &mut self.values[state * self.actions..(state + 1) * self.actions]
-    }
-
     /// The table as JSON: `fields` (what the environment says of itself), the automaton
     /// radices, and one row of action values per state.
     pub fn to_json(&self, fields: &[(&str, serde_json::Value)]) -> String {
@@ -200,11 +196,57 @@ pub fn train<E: FiniteEnv<Action = usize>>(
     mdp: &mut Mdp<E>,
     config: &QConfig,
     seed: u64,
+    on_step: impl FnMut(&StepView),
+    progress: impl FnMut(&MetricsRow),
+) -> Result<(QTable, Vec<MetricsRow>)> {
+    config.check()?;
+    // the grid's five actions get loops the compiler unrolls (a table of any width cost 30%
+    // more instructions per update)
+    match action_count(mdp.env())? {
+        5 => train_with(mdp, Fixed::<5>, config, seed, on_step, progress),
+        n => train_with(mdp, Dynamic(n), config, seed, on_step, progress),
+    }
+}
+
+/// A number of actions, known when the code is compiled or only when it runs.
+trait Width: Copy {
+    fn get(self) -> usize;
+}
+
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>;
+
+impl<const N: usize> Width for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Dynamic(usize);
+
+impl Width for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+fn train_with<E: FiniteEnv<Action = usize>>(
+    mdp: &mut Mdp<E>,
+    width: impl Width,
+    config: &QConfig,
+    seed: u64,
     mut on_step: impl FnMut(&StepView),
     mut progress: impl FnMut(&MetricsRow),
 ) -> Result<(QTable, Vec<MetricsRow>)> {
-    config.check()?;
-    let actions = action_count(mdp.env())?;
+    let actions = width.get();
+    // loops of `width.get()` rounds, which the compiler unrolls when the width is fixed
+    let best_of = |values: &[f64], state: usize| {
+        let at = state * width.get();
+        (0..width.get()).fold(f64::NEG_INFINITY, |m, a| m.max(values[at + a]))
+    };
     let env_states = mdp.env().state_count().expect("checked by action_count");
     let mut rng = StdRng::seed_from_u64(seed);
     let mut q = QTable::filled(env_states, actions, &mdp.automaton_sizes(), config.initial);
@@ -218,11 +260,12 @@ pub fn train<E: FiniteEnv<Action = usize>>(
             rng.gen_range(0..actions)
         } else {
             // ties broken at random while learning
-            let v = q.values(state);
-            let best = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            let ties = v.iter().filter(|&&x| x == best).count();
+            let best = best_of(&q.values, state);
+            let at = state * width.get();
+            let v = |a: usize| q.values[at + a];
+            let ties = (0..width.get()).filter(|&a| v(a) == best).count();
             let k = rng.gen_range(0..ties);
-            (0..actions).filter(|&a| v[a] == best).nth(k).expect("k < ties")
+            (0..width.get()).filter(|&a| v(a) == best).nth(k).expect("k < ties")
         };
         let t = mdp.step(&action, &mut rng);
         on_step(&StepView {
@@ -238,10 +281,9 @@ pub fn train<E: FiniteEnv<Action = usize>>(
         let target = if t.end.terminated {
             t.reward
         } else {
-            t.reward
-                + config.gamma * q.values(next).iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            t.reward + config.gamma * best_of(&q.values, next)
         };
-        let cell = &mut q.values_mut(state)[action];
+        let cell = &mut q.values[state * width.get() + action];
         *cell += config.learning_rate * (target - *cell);
         if !cell.is_finite() {
             return Err(Error::new(

@@ -29,13 +29,15 @@
 //! the trap is made the worst outcome under every reward; see [`Mdp::trap_reward`] and
 //! [`Mdp::trap_potential`] for the bounds:
 //!
-//! - paper: the step that enters the root's trap, when `end_on_trap`, pays
-//!   −(R·horizon + 1) instead of equation 7 or 11, where −R bounds every other step's reward
-//!   from below (R = ρ_max flat, w·ρ_max hierarchical). Any other action's return over the
-//!   rest of an episode of at most `horizon` steps is at least −R·horizon, so entering the
-//!   trap is worse, for any discount (and for a learner that bootstraps at truncation, as
-//!   long as 1/(1 − γ) ≤ horizon: γ 0.99 and horizon 100 are exactly that). Without
-//!   `end_on_trap` every step in the trap already pays the least reward, −R;
+//! - paper: the step that enters the root's trap, when `end_on_trap`, pays −(R·H + 1) instead
+//!   of equation 7 or 11, where −R bounds every other step's reward from below (R = ρ_max
+//!   flat, w·ρ_max hierarchical) and H = min(horizon, 1/(1 − γ)) for the learner's discount
+//!   γ ([`Settings::effective_horizon`]). Any other action's return over the rest of an
+//!   episode of at most `horizon` steps is at least −R·horizon, and a discounted return is at
+//!   least −R/(1 − γ) whatever the length, so entering the trap is worse. So every step's
+//!   reward is bounded by R·H + 1, whatever the horizon (10⁴ + 1 for ρ_max 100 and γ 0.99
+//!   flat; an unset horizon no longer makes it 10²¹). Without `end_on_trap` every step in
+//!   the trap already pays the least reward, −R;
 //! - shaped rewards (potential, acceptance, progress): the trap's potential is
 //!   Φ_trap = −(Φ_bound + 1), where −Φ_bound bounds Φ over the other states from below
 //!   (w·ρ_max, plus the sum of each automaton's largest distance to acceptance for
@@ -56,24 +58,23 @@
 //! `F a | F b`, does not end it).
 
 mod automata;
+mod build;
 mod dense;
 pub mod observed;
 mod program;
 mod reward;
 
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock};
 
 use rand::rngs::StdRng;
 use rustc_hash::FxHashMap;
 
 use self::automata::{Automata, Bits};
-use self::dense::{can_accept, distances, lock, DenseGuard, DenseGuards};
+use self::dense::{can_accept, lock, DenseGuard, DenseGuards};
 use self::program::Program;
 pub use self::reward::{Literal, MdpConfig, Reward, RewardName, Settings, Transition, MAX_HORIZON};
 use super::env::{Env, StepEnd};
-use crate::artifact::Artifact;
-use crate::automaton::{task_order, TaskAutomaton};
-use crate::error::{Error, ErrorKind, Result};
+use crate::automaton::TaskAutomaton;
 use crate::logic::{Atom, Predicate};
 
 /// The most automaton-state tuples for which dense guards are kept in a table (else a map).
@@ -194,133 +195,10 @@ pub struct Mdp<E: Env> {
 }
 
 impl<E: Env> Mdp<E> {
-    /// The augmented MDP of `artifact`'s task `root` over `env`; the spec's vars bind to the
-    /// environment's observation by name.
-    pub fn new(env: E, artifact: &Artifact, root: usize, settings: Settings) -> Result<Mdp<E>> {
-        let names = env.observation_names();
-        let var_obs = artifact
-            .vars
-            .iter()
-            .map(|v| {
-                names.iter().position(|n| n == v).ok_or_else(|| {
-                    Error::new(
-                        ErrorKind::Usage,
-                        format!("the environment has no observation `{v}`"),
-                    )
-                    .with_help(format!("its observation is {}", names.join(", ")))
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let tasks = artifact.automata();
-        let order = task_order(&tasks, root);
-        let mut position = vec![usize::MAX; tasks.len()];
-        for (i, &t) in order.iter().enumerate() {
-            position[t] = i;
-        }
-        let hierarchical = tasks[root].atoms.iter().any(|a| matches!(a, Atom::Task(_)));
-        let radix: Vec<u64> = order.iter().map(|&t| tasks[t].automaton.len() as u64).collect();
-        let too_large = |what: String| {
-            Error::new(ErrorKind::TooLarge, what)
-                .with_help("train on its flat composition (`tlc compile --flat`)")
-        };
-        let Some(tuples) = radix.iter().try_fold(1u64, |p, &r| p.checked_mul(r)) else {
-            return Err(too_large(format!(
-                "the automata of task `{}` have more state combinations than 2^64",
-                artifact.tasks[root].name
-            )));
-        };
-        let n = order.len();
-        let preds = artifact.preds.len();
-        let row_of = match env.state_count() {
-            Some(c) if c.checked_mul(preds).is_some_and(|v| v <= MAX_CACHED_VALUES) => {
-                vec![NO_ROW; c]
-            }
-            _ => Vec::new(),
-        };
-        let values = Values {
-            program: Program::new(&artifact.preds, &var_obs),
-            rho: if row_of.is_empty() { vec![0.0; 2 * preds] } else { Vec::new() },
-            letters: if row_of.is_empty() { vec![0; n] } else { Vec::new() },
-            row_of,
-            row: 0,
-            holds: Bits::new(preds),
-        };
-        let stays = Stays {
-            tuples: tuples as usize,
-            rows: if values.row_of.is_empty() { 0 } else { MAX_STAYS / tuples as usize },
-            steps: Vec::new(),
-        };
-        let automata = Automata::new(&tasks, &order, &position);
-        let distance: Vec<Vec<u32>> = order.iter().map(|&t| distances(&tasks[t])).collect();
-        let lowest_reward = if hierarchical { settings.w } else { 1.0 } * settings.rho_max;
-        let trap_reward = -(lowest_reward * settings.horizon as f64 + 1.0);
-        let mut phi_bound = settings.w * settings.rho_max;
-        if let Reward::Progress { .. } = settings.reward {
-            phi_bound += distance
-                .iter()
-                .map(|d| f64::from(d.iter().copied().max().unwrap_or(0)))
-                .sum::<f64>();
-        }
-        let trap_potential = -(phi_bound + 1.0);
-        let root_task = &tasks[root];
-        let progress = if hierarchical {
-            Vec::new()
-        } else {
-            (0..root_task.automaton.len() as u32)
-                .map(|q| {
-                    DenseGuard::new(&root_task.automaton.progress_guard(q), |bit| {
-                        match root_task.atoms[bit] {
-                            Atom::Pred(p) => p,
-                            Atom::Task(_) => unreachable!("a flat root reads predicates"),
-                        }
-                    })
-                })
-                .collect()
-        };
-        Ok(Mdp {
-            progress,
-            env,
-            preds: artifact.preds.clone(),
-            var_obs,
-            accepts: Bits::new(n),
-            automata,
-            values,
-            stays,
-            tasks,
-            order,
-            position,
-            states: vec![0; n],
-            previous: vec![0; n],
-            settled: false,
-            settled_on: vec![0; n],
-            hierarchical,
-            dense: Arc::new(DenseGuards {
-                table: if tuples <= MAX_DENSE_TABLE {
-                    (0..tuples).map(|_| OnceLock::new()).collect()
-                } else {
-                    Vec::new()
-                },
-                map: Mutex::default(),
-            }),
-            dense_seen: FxHashMap::default(),
-            radix,
-            key: 0,
-            previous_key: 0,
-            potential: 0.0,
-            distance,
-            settings,
-            failed: vec![false; n],
-            failed_cache: FxHashMap::default(),
-            lowest_reward: -lowest_reward,
-            trap_reward,
-            trap_potential,
-            steps: 0,
-        })
-    }
-
     /// The paper reward's pay for the step that enters the root's trap when that ends the
-    /// episode: −(R·horizon + 1), R = ρ_max (flat) or w·ρ_max (hierarchical), less than the
-    /// return of any other way to spend the rest of the episode (see the module doc).
+    /// episode: −(R·H + 1), R = ρ_max (flat) or w·ρ_max (hierarchical), H the horizon or
+    /// 1/(1 − γ) when shorter; less than the return of any other way to spend the rest of the
+    /// episode (see the module doc).
     pub fn trap_reward(&self) -> f64 {
         self.trap_reward
     }
@@ -591,6 +469,29 @@ impl<E: Env> Mdp<E> {
             terminated: self.root_accepts() || (self.settings.end_on_trap && self.root_failed()),
             truncated: false,
         }
+    }
+
+    /// A step that fails the episode whatever the environment did (a caller's verdict, such as
+    /// a non-finite observation it chose to end as a failure): the automata stay where they
+    /// are, the step pays what entering the trap pays, and the episode terminates.
+    pub fn fail_step(&mut self) -> Transition {
+        self.steps += 1;
+        self.previous.copy_from_slice(&self.states);
+        self.previous_key = self.key;
+        let q = self.states[self.order.len() - 1];
+        let value = match self.settings.reward {
+            Reward::Paper => self.trap_reward,
+            _ => self.trap_potential,
+        };
+        let outcome = Outcome {
+            left: false,
+            success: false,
+            terminated: true,
+            root_edge: (q, q),
+            value,
+            witness: None,
+        };
+        self.pay(outcome)
     }
 
     /// Applies an action and pays the reward.

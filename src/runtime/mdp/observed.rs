@@ -98,15 +98,44 @@ impl ObservedMdp {
         Ok(())
     }
 
-    /// Starts an episode at observation `obs` (s_0): every automaton reads it.
+    /// The first var the spec reads whose value in `obs` is not finite, by name, with its
+    /// value.
+    pub fn non_finite(&self, obs: &[f64]) -> Option<(&str, f64)> {
+        let names = &self.mdp.env().names;
+        self.mdp.var_obs.iter().map(|&i| (names[i].as_str(), obs[i])).find(|(_, v)| !v.is_finite())
+    }
+
+    /// The error for a non-finite `value` of `name` at step `step` (0: the reset's).
+    fn non_finite_error(name: &str, value: f64, step: usize) -> Error {
+        Error::new(
+            ErrorKind::BadTrace,
+            format!("the observation's `{name}` is {value} at step {step}: a non-finite value has no robustness and is never paid"),
+        )
+        .with_help("fix the simulator, or end such episodes as failures (`on_non_finite=\"fail\"`)")
+    }
+
+    /// Starts an episode at observation `obs` (s_0): every automaton reads it. A var that is
+    /// not finite there is an error.
     pub fn reset(&mut self, obs: &[f64]) -> Result<StepEnd> {
         self.check(obs)?;
+        if let Some((name, value)) = self.non_finite(obs) {
+            return Err(Self::non_finite_error(name, value, 0));
+        }
         Ok(self.mdp.reset_with(|env| env.set(obs)))
     }
 
-    /// The environment moved to observation `obs` (s'): the automata move and the reward is paid.
-    pub fn step(&mut self, obs: &[f64]) -> Result<Transition> {
+    /// The environment moved to observation `obs` (s'): the automata move and the reward is
+    /// paid. A var that is not finite there is an error, or, with `fail_on_non_finite`, a step
+    /// that ends the episode as a failure ([`Mdp::fail_step`]: the automata stay, the step pays
+    /// what the trap pays).
+    pub fn step(&mut self, obs: &[f64], fail_on_non_finite: bool) -> Result<Transition> {
         self.check(obs)?;
+        if let Some((name, value)) = self.non_finite(obs) {
+            if !fail_on_non_finite {
+                return Err(Self::non_finite_error(name, value, self.mdp.steps + 1));
+            }
+            return Ok(self.mdp.fail_step());
+        }
         Ok(self.mdp.step(obs, &mut self.rng))
     }
 
@@ -162,7 +191,7 @@ mod tests {
                     assert_eq!(mdp.automaton_states(), observed.mdp().automaton_states());
                     for _ in 0..60 {
                         let t = mdp.step(&rng.gen_range(0..5), &mut rng);
-                        let u = observed.step(&swap(mdp.env().observation())).unwrap();
+                        let u = observed.step(&swap(mdp.env().observation()), false).unwrap();
                         assert_eq!(t, u);
                         assert_eq!(mdp.automaton_states(), observed.mdp().automaton_states());
                         if t.end.terminated || t.end.truncated {
@@ -170,7 +199,39 @@ mod tests {
                         }
                     }
                 }
-                assert!(observed.step(&[1.0]).is_err());
+                assert!(observed.step(&[1.0], false).is_err());
+            }
+        }
+    }
+
+    /// A non-finite var is never paid (issue 26, row 2): `F !(x < 5)` would hold on NaN, and
+    /// `F (x > 1.5)` pay its best. It is an error naming the var and the step, or, asked for,
+    /// a failure that pays what the trap pays; a component the spec does not read may be NaN.
+    #[test]
+    fn a_non_finite_observation_is_refused_or_fails_never_pays() {
+        let spec = "var x; task main = F !(x < 5);";
+        let spec = crate::load_spec(&Source::new("nan.tl", spec), &[]).unwrap();
+        let art = Artifact::compile(&spec, &[], spec.root().unwrap(), false, 1000).unwrap();
+        for reward in [Reward::Paper, Reward::Potential { gamma: 0.99 }] {
+            let settings = Settings { reward, ..Settings::default() };
+            let names = vec!["x".to_string(), "other".to_string()];
+            let mut m = ObservedMdp::new(&art, art.root.index(), names, settings).unwrap();
+            assert!(m
+                .reset(&[f64::NAN, 0.0])
+                .unwrap_err()
+                .message()
+                .contains("`x` is NaN at step 0"));
+            m.reset(&[1.0, f64::NAN]).unwrap();
+            m.step(&[2.0, f64::INFINITY], false).unwrap();
+            let e = m.step(&[f64::NAN, 0.0], false).unwrap_err();
+            assert_eq!(e.kind(), ErrorKind::BadTrace);
+            assert!(e.message().contains("`x` is NaN at step 2"), "{}", e.message());
+            let t = m.step(&[f64::NAN, 0.0], true).unwrap();
+            assert!(t.end.terminated && !t.success, "{t:?}");
+            // the trap's pay: −(ρ_max·100 + 1), or γΦ_trap − Φ(s) with Φ_trap = −(w·ρ_max + 1)
+            match reward {
+                Reward::Paper => assert_eq!(t.reward, m.mdp().trap_reward()),
+                _ => assert!(t.reward < 0.99 * m.mdp().trap_potential() + 1.0, "{t:?}"),
             }
         }
     }

@@ -50,11 +50,32 @@ pub struct Settings {
     pub horizon: usize,
     /// The reward.
     pub reward: Reward,
+    /// The learner's discount γ: with the horizon, it bounds what the rest of an episode can
+    /// lose, and so the paper reward's penalty for the trap ([`super::Mdp::trap_reward`]).
+    pub discount: f64,
+}
+
+impl Settings {
+    /// The most steps whose rewards the trap's penalty must outweigh: the horizon, or the
+    /// effective horizon 1/(1 − γ) of a discounted learner when that is shorter (a discounted
+    /// return loses at most R/(1 − γ) over any continuation, however long the episode).
+    pub fn effective_horizon(&self) -> f64 {
+        let discounted =
+            if self.discount < 1.0 { 1.0 / (1.0 - self.discount) } else { f64::INFINITY };
+        discounted.min(self.horizon as f64)
+    }
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { w: 0.2, rho_max: 100.0, end_on_trap: true, horizon: 100, reward: Reward::Paper }
+        Settings {
+            w: 0.2,
+            rho_max: 100.0,
+            end_on_trap: true,
+            horizon: 100,
+            reward: Reward::Paper,
+            discount: 0.99,
+        }
     }
 }
 
@@ -149,6 +170,7 @@ impl MdpConfig {
             end_on_trap: self.end_on_trap,
             horizon: self.horizon.unwrap_or(default_horizon),
             reward: self.reward.with_discount(gamma),
+            discount: gamma,
         }
     }
 }

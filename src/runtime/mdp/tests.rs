@@ -4,6 +4,7 @@
 use proptest::prelude::*;
 
 use super::*;
+use crate::artifact::Artifact;
 use crate::automaton::{Cube, Guard, Monitor, DEFAULT_MAX_STATES};
 use crate::logic::PredId;
 use crate::logic::VarId;
