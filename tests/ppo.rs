@@ -249,3 +249,19 @@ fn target_kl_stops_the_epochs_early_on_any_thread_count() {
     assert_eq!((early, one), run(2, Some(1e-6)));
     assert!(PpoConfig::from_toml("run.toml", "target_kl = 0.0\n").is_err());
 }
+
+/// The shipped paper configs are the paper's settings, which are today's defaults (SPEC 9).
+#[test]
+fn the_paper_configs_are_the_defaults() {
+    let text = std::fs::read_to_string("configs/paper-particle.toml").unwrap();
+    let mut c = PpoConfig::from_toml("configs/paper-particle.toml", &text).unwrap();
+    assert_eq!(c.mdp.horizon, Some(150));
+    c.mdp.horizon = None;
+    assert_eq!(c, PpoConfig::default());
+    let text = std::fs::read_to_string("configs/paper-grid.toml").unwrap();
+    let mut g =
+        tlc::runtime::run::grid::GridConfig::from_toml("configs/paper-grid.toml", &text).unwrap();
+    assert_eq!(g.mdp.horizon, Some(100));
+    g.mdp.horizon = None;
+    assert_eq!(g, tlc::runtime::run::grid::GridConfig::default());
+}

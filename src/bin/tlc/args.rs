@@ -50,13 +50,20 @@ pub enum Command {
     /// Writes DIR/config.toml (the config used), metrics.csv, summary.json, the learned
     /// policy, and PNG plots: learning_curve.png, trajectories.png and, on the grid,
     /// arrow_maps.png (the greedy sub-policies for automaton states). The grid is learned with
-    /// tabular Q-learning, the particle world with PPO (checkpoints, --resume).
+    /// tabular Q-learning by default (--learner q), the particle world with PPO (--learner
+    /// ppo, which runs on the grid too; checkpoints, --resume).
     Train(TrainArgs),
+    /// Train every task × variant × settings × seed of a suite file and summarise over the
+    /// seeds: success rate with a 95% interval, steps to 90% success, the gap to the optimum.
+    ///
+    /// Writes DIR/results.json, DIR/results.md, a figure per task and every run under
+    /// DIR/runs/; a run already there is read, not trained again (resume by running again).
+    Study(StudyArgs),
     /// Evaluate a saved PPO run with its deterministic policy (the mean action): success rate
     /// and episode lengths.
     Eval(EvalArgs),
-    /// Overlay the learning curves of several runs (episode length mean ± std against policy
-    /// updates) on one PNG.
+    /// Overlay the learning curves of several runs (episode length mean ± std, and the success
+    /// rate, against environment steps) on one PNG.
     Plot(PlotArgs),
     /// Compile the embedded grid spec (hierarchical and flat), train both with the settings
     /// that reach the optimum and then with the paper's for comparison, print a table (a reason
@@ -238,6 +245,22 @@ pub struct PlotArgs {
     /// Replace FILE even when it exists and is not a PNG (such as a run's metrics.csv).
     #[arg(long)]
     pub force: bool,
+}
+
+/// Arguments of `tlc study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// The suite (TOML; see `studies/grid.toml`).
+    #[arg(value_name = "SUITE")]
+    pub suite: String,
+
+    /// Where the results, figures and runs go.
+    #[arg(long, value_name = "DIR")]
+    pub out: String,
+
+    /// Runs trained at once (0: one per core).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
 }
 
 /// Arguments of `tlc demo`.

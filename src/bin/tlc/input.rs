@@ -9,7 +9,7 @@ use tlc::logic::parse_override;
 use tlc::span::Source;
 use tlc::{Error, ErrorKind, Result};
 
-use crate::args::{Command, EnvArg, LomapArgs, SpecArgs};
+use crate::args::{Command, EnvArg, LearnerArg, LomapArgs, SpecArgs};
 
 /// Reads `path` (or standard input for `-`) into a source named after it.
 pub fn read_source(path: &str) -> Result<Arc<Source>> {
@@ -101,14 +101,15 @@ pub fn files(command: &Command) -> (Vec<PathBuf>, Vec<PathBuf>) {
             }
             (inputs, paths([Some(&*a.output)]))
         }
+        Command::Study(a) => (paths([Some(&*a.suite)]), paths([Some(&*a.out)])),
         Command::Train(a) => {
             let inputs = paths([a.fsa.as_deref(), a.config.as_deref()]);
             let out = Path::new(&a.out);
             let mut outputs = vec![out.to_path_buf()];
             outputs.extend(paths([a.trace_rewards.as_deref()]));
-            let written: &[&str] = match a.env {
-                EnvArg::Grid => &GRID_RUN_FILES,
-                EnvArg::Particle => &PPO_RUN_FILES,
+            let written: &[&str] = match (a.env, a.learner) {
+                (EnvArg::Grid, None | Some(LearnerArg::Q)) => &GRID_RUN_FILES,
+                _ => &PPO_RUN_FILES,
             };
             for name in written {
                 if !(a.resume && matches!(*name, "config.toml" | "fsa.json")) {
@@ -124,7 +125,7 @@ pub fn files(command: &Command) -> (Vec<PathBuf>, Vec<PathBuf>) {
     }
 }
 
-/// What `tlc train` writes in its run directory: a grid run, a PPO run.
+/// What `tlc train` writes in its run directory: a Q-learning run, a PPO run.
 const GRID_RUN_FILES: [&str; 7] = [
     "config.toml",
     "metrics.csv",
@@ -134,10 +135,11 @@ const GRID_RUN_FILES: [&str; 7] = [
     "trajectories.png",
     "arrow_maps.png",
 ];
-const PPO_RUN_FILES: [&str; 8] = [
+const PPO_RUN_FILES: [&str; 9] = [
     "config.toml",
     "fsa.json",
     "task.txt",
+    "world.txt",
     "metrics.csv",
     "checkpoint.json",
     "summary.json",

@@ -54,6 +54,7 @@ fn run(cli: Cli) -> tlc::Result<Outcome> {
         Command::Equiv(args) => cmd::equiv::run(args, &mut out),
         Command::Import(args) => cmd::import::run(args),
         Command::Train(args) => cmd::train::run(args),
+        Command::Study(args) => cmd::study::run(args, &mut out),
         Command::Plot(args) => cmd::plot::run(args),
         Command::Eval(args) => cmd::train::eval(args, &mut out),
         Command::Demo(args) => cmd::demo::run(args, &mut out),

@@ -7,12 +7,14 @@
 //! - [`ppo`]: PPO runs over the grid or the particle world ([`ppo::train_ppo`],
 //!   [`ppo::resume`], [`ppo::evaluate`]);
 //! - [`metrics`]: reading `metrics.csv` back, and which learner wrote a directory;
-//! - [`plots`]: the figures of a PPO run.
+//! - [`plots`]: the figures of a PPO run;
+//! - [`study`]: a suite of tasks × settings × seeds, summarised with intervals.
 
 pub mod grid;
 pub mod metrics;
 pub mod plots;
 pub mod ppo;
+pub mod study;
 mod trace;
 
 use std::path::Path;

@@ -9,4 +9,5 @@ pub mod export;
 pub mod import;
 pub mod plot;
 pub mod stats;
+pub mod study;
 pub mod train;
