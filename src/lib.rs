@@ -59,12 +59,14 @@ use span::Source;
 
 /// Parses and lowers a spec file; `overrides` replace constants (`--set NAME=VALUE`).
 pub fn load_spec(source: &Arc<Source>, overrides: &logic::Overrides) -> Result<logic::Spec> {
+    automaton::set_phase(automaton::Phase::Reading);
     let ast = syntax::parse_spec(source)?;
     logic::lower_spec(&ast, source, overrides)
 }
 
 /// Parses and lowers a bare formula over free propositions into a spec whose one task is `main`.
 pub fn load_formula(source: &Arc<Source>) -> Result<logic::Spec> {
+    automaton::set_phase(automaton::Phase::Reading);
     let ast = syntax::parse_formula(source)?;
     logic::lower_formula(&ast, source)
 }

@@ -321,12 +321,79 @@ pub fn is_lomap(text: &str) -> bool {
         .is_some_and(|v| v.get("graph").is_some() && v.get("format").is_none())
 }
 
+/// The most YAML nodes that aliases may add to a Lomap file beyond those written in it: the
+/// loader copies an anchored node at each of its aliases, so nested aliases grow the document
+/// exponentially (a few hundred bytes can stand for gigabytes, "billion laughs").
+pub const MAX_ALIAS_NODES: u64 = 100_000;
+
+/// Fails when the YAML's aliases would expand past [`MAX_ALIAS_NODES`] nodes. Counted on the
+/// parser's events, in time linear in the text, before anything is copied; a text that does
+/// not parse is left to the loader, which says where.
+fn check_alias_expansion(text: &str) -> std::result::Result<(), String> {
+    use yaml_rust2::parser::{Event, EventReceiver, Parser};
+    #[derive(Default)]
+    struct Count {
+        /// Nodes as expanded so far (written ones and aliases' copies).
+        nodes: u64,
+        /// Nodes added by aliases.
+        copied: u64,
+        /// Each anchor's expanded size.
+        size: std::collections::HashMap<usize, u64>,
+        /// Open collections: (anchor, `nodes` at their start).
+        open: Vec<(usize, u64)>,
+    }
+    impl EventReceiver for Count {
+        fn on_event(&mut self, ev: Event) {
+            match ev {
+                Event::Scalar(_, _, anchor, _) => {
+                    self.nodes += 1;
+                    if anchor != 0 {
+                        self.size.insert(anchor, 1);
+                    }
+                }
+                Event::SequenceStart(anchor, _) | Event::MappingStart(anchor, _) => {
+                    self.open.push((anchor, self.nodes));
+                    self.nodes += 1;
+                }
+                Event::SequenceEnd | Event::MappingEnd => {
+                    if let Some((anchor, start)) = self.open.pop() {
+                        if anchor != 0 {
+                            self.size.insert(anchor, self.nodes - start);
+                        }
+                    }
+                }
+                Event::Alias(anchor) => {
+                    let n = self.size.get(&anchor).copied().unwrap_or(1);
+                    self.nodes = self.nodes.saturating_add(n);
+                    self.copied = self.copied.saturating_add(n);
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut count = Count::default();
+    // a syntax error is reported by the loader
+    let _ = Parser::new_from_str(text).load(&mut count, true);
+    if count.copied > MAX_ALIAS_NODES {
+        return Err(format!(
+            "the YAML's aliases (`*name`) expand to more than {MAX_ALIAS_NODES} nodes beyond \
+             the {} written ones (nested aliases grow a document exponentially)",
+            count.nodes.saturating_sub(count.copied).min(count.nodes)
+        ));
+    }
+    Ok(())
+}
+
 /// A YAML node as a JSON value: mappings to objects (keys as their text), sets (mappings to
 /// null) stay mappings, tuples become arrays.
 fn yaml_to_json(y: &yaml_rust2::Yaml) -> Value {
     use yaml_rust2::Yaml;
     match y {
-        Yaml::Real(r) => r.parse::<f64>().map_or(Value::Null, |f| json!(f)),
+        // (an integer past i64, such as 2^63, is a YAML `Real` to yaml_rust2)
+        Yaml::Real(r) => match r.parse::<u64>() {
+            Ok(u) => json!(u),
+            Err(_) => r.parse::<f64>().map_or(Value::Null, |f| json!(f)),
+        },
         Yaml::Integer(i) => json!(i),
         Yaml::String(s) => json!(s),
         Yaml::Boolean(b) => json!(b),
@@ -371,6 +438,7 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
     let v: Value = if text.trim_start().starts_with('{') {
         serde_json::from_str(text).map_err(|e| bad("$", format!("malformed JSON: {e}")))?
     } else {
+        check_alias_expansion(text).map_err(|m| bad("$", m))?;
         let docs = yaml_rust2::YamlLoader::load_from_str(text).map_err(|e| {
             let m = e.marker();
             bad(
@@ -394,10 +462,22 @@ pub fn from_lomap(source: &Arc<Source>) -> Result<(Vec<String>, Nfa)> {
         .ok_or_else(|| bad("$.props", "missing: a mapping of proposition bits".into()))?;
     let mut by_bit: Vec<(u64, String)> = Vec::new();
     for (name, bit) in props {
-        let b = bit
-            .as_u64()
-            .filter(|b| b.is_power_of_two())
-            .ok_or_else(|| bad(&format!("$.props.{name}"), "not a power of two".into()))?;
+        let path = format!("$.props.{name}");
+        let b = match bit.as_u64() {
+            Some(b) if b.is_power_of_two() => b,
+            Some(b) => return Err(bad(&path, format!("`{b}` is not a power of two"))),
+            // an integer that is not a u64: negative, or past 2^64 - 1
+            None if bit.as_f64().is_some_and(|f| f.fract() == 0.0) => {
+                return Err(bad(
+                    &path,
+                    format!(
+                        "`{bit}` is out of range: a proposition's bit is a power of two from 1 \
+                         to 2^63 (one bit of a 64-bit bitmap)"
+                    ),
+                ))
+            }
+            None => return Err(bad(&path, format!("`{bit}` is not a power of two"))),
+        };
         by_bit.push((b, name.clone()));
     }
     by_bit.sort();

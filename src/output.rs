@@ -3,7 +3,9 @@
 //!
 //! - A regular file, or a path that does not exist yet, is written to a temporary file beside
 //!   it (`.NAME.tmpPID`) that is renamed over it: the file is the old one or the new one. The
-//!   temporary file is removed on every error path (a full disk included).
+//!   temporary file is removed on every error path (a full disk included). A temporary file of
+//!   the same target left by a process that no longer runs (killed with `kill -9` in the middle
+//!   of a write) is removed before the write (Linux: a process runs iff `/proc/PID` exists).
 //! - A symbolic link is followed to its final target, which is written as above: the link
 //!   stays a link.
 //! - Anything else that exists (a character device such as `/dev/null` or `/dev/stdout`, a
@@ -73,6 +75,9 @@ pub fn write_with(
     let tmp_name = format!(".{name}.tmp{}", std::process::id());
     let tmp =
         if special { std::env::temp_dir().join(tmp_name) } else { target.with_file_name(tmp_name) };
+    if !special {
+        remove_stale_temporaries(&target, &name);
+    }
     let result = fill(&tmp).and_then(|()| {
         if special {
             let bytes = std::fs::read(&tmp)?;
@@ -86,4 +91,30 @@ pub fn write_with(
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// Removes the temporary files `.NAME.tmpPID` beside `target` whose process `PID` no longer
+/// runs (see the module documentation). Where the system has no `/proc`, nothing is removed.
+fn remove_stale_temporaries(target: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let prefix = format!(".{name}.tmp");
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(pid) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else { continue };
+        let ours = pid == std::process::id().to_string();
+        if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) || ours {
+            continue;
+        }
+        if !proc.join(pid).exists() && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }

@@ -1117,3 +1117,266 @@ fn hierarchical_check_is_linear_in_the_trajectory() {
     worked(&tlc(&["check", s(&i.spec), s(&csv)]));
     assert!(start.elapsed() < Duration::from_secs(5), "{:?} for 2·10^4 rows", start.elapsed());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Issue 26: artifacts that no reader loaded, readers without a size budget, a --timeout that
+// did not bound the work, and leftovers.
+
+/// A spec whose one predicate nests `levels` times as `wrap` says (`{}` is the inner text).
+fn nested_spec(levels: usize, wrap: &str) -> String {
+    let mut e = "x".to_string();
+    for _ in 0..levels {
+        e = wrap.replace("{}", &e);
+    }
+    format!("var x; pred A = {e} < 3; task main = F A;\n")
+}
+
+/// Row 1: what `tlc compile` writes, `tlc stats` (and every other reader) loads, up to the
+/// spec's own nesting limit; past it, the artifact reader names the limit where it is met.
+#[test]
+fn deep_predicates_round_trip_through_artifacts() {
+    let dir = scratch("deep-predicates");
+    let cases = [
+        ("abs26", nested_spec(26, "abs({} - 1)")),
+        ("minus63", nested_spec(63, "({} - 1)")),
+        // the deepest the parser accepts of each shape
+        ("abs-limit", nested_spec(127, "abs({} - 1)")),
+        ("minus-limit", nested_spec(254, "({} - 1)")),
+        ("neg-limit", nested_spec(254, "-{}")),
+    ];
+    for (name, spec) in cases {
+        let tl = dir.join(format!("{name}.tl"));
+        let json = dir.join(format!("{name}.json"));
+        std::fs::write(&tl, &spec).unwrap();
+        worked(&tlc(&["compile", s(&tl), "-o", s(&json)]));
+        let stats = tlc(&["stats", s(&json)]);
+        worked(&stats);
+        assert!(stats.stdout.contains("main"), "{}", stats.stdout);
+        worked(&tlc(&["check", s(&json), "fixtures/traces/grid_success.csv"]).pipe_ok_or_1());
+    }
+    // one level past the parser's limit: the spec is refused, not the artifact
+    let tl = dir.join("past.tl");
+    std::fs::write(&tl, nested_spec(256, "({} - 1)")).unwrap();
+    refused(&tlc(&["compile", s(&tl), "-o", s(&dir.join("past.json"))]), "nested too deeply");
+    // an artifact edited to nest deeper than tlc writes: refused at the bracket, not a crash
+    let json = std::fs::read_to_string(dir.join("minus63.json")).unwrap();
+    let deep = format!("{}{}", "[".repeat(5000), "]".repeat(5000));
+    let edited = dir.join("edited.json");
+    std::fs::write(&edited, json.replacen("\"vars\": [", &format!("\"vars\": [{deep}, "), 1))
+        .unwrap();
+    let r = tlc(&["stats", s(&edited)]);
+    refused(&r, "nested too deeply");
+    assert!(r.stderr.contains("levels deep") && r.stderr.contains('^'), "{}", r.stderr);
+}
+
+trait ExitOk {
+    /// `tlc check` ends 0 or 1 (the verdict); either is a success here.
+    fn pipe_ok_or_1(self) -> Self;
+}
+
+impl ExitOk for Run {
+    fn pipe_ok_or_1(mut self) -> Self {
+        if self.code == Some(1) {
+            self.code = Some(0);
+        }
+        self
+    }
+}
+
+/// Runs `tlc` with its address space limited to `mb` megabytes (`ulimit -v`), and the time it
+/// took.
+fn tlc_limited(args: &[&str], mb: u64) -> (Run, Duration) {
+    let mut all: Vec<&OsStr> = vec![
+        OsStr::new("-c"),
+        OsStr::new("ulimit -v $0 && exec \"$@\""),
+        OsStr::new(""),
+        OsStr::new(env!("CARGO_BIN_EXE_tlc")),
+    ];
+    let limit = (mb * 1024).to_string();
+    all[2] = OsStr::new(&limit);
+    all.extend(args.iter().map(OsStr::new));
+    let child = Command::new("sh")
+        .args(&all)
+        .current_dir(ROOT)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let r = finish(child, args.join(" "), Duration::from_secs(60));
+    (r, start.elapsed())
+}
+
+/// Row 6: tiny hostile files (a billion-laughs Lomap YAML, HOA that declares two billion or
+/// thirty million states over two) are refused within a second and in modest memory.
+#[test]
+fn tiny_hostile_files_have_a_size_budget() {
+    let dir = scratch("size-budget");
+    // 9 levels of 9 aliases each: 9^9 (387 million) copies of `lol`
+    let mut yaml = String::from("a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n");
+    for i in 1..=9 {
+        let p = i - 1;
+        yaml.push_str(&format!(
+            "a{i}: &a{i} [*a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}]\n"
+        ));
+    }
+    yaml.push_str("props: {a: 1}\ngraph: {nodes: {q: {}}, edges: []}\ninit: {q: 1}\nfinal: []\n");
+    let laughs = dir.join("laughs.yaml");
+    std::fs::write(&laughs, &yaml).unwrap();
+    assert!(yaml.len() < 1024, "{}", yaml.len());
+    let two_states = |declared: u64| {
+        format!(
+            "HOA: v1\nStates: {declared}\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 Inf(0)\n--BODY--\n\
+             State: 0\n[0] 1\n[!0] 0\nState: 1 {{0}}\n[t] 1\n--END--\n"
+        )
+    };
+    let huge = dir.join("huge.hoa");
+    std::fs::write(&huge, two_states(2_000_000_000)).unwrap();
+    let large = dir.join("large.hoa");
+    std::fs::write(&large, two_states(30_000_000)).unwrap();
+    let out = dir.join("out.json");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["import", s(&laughs), "-o", s(&out)], "aliases"),
+        (vec!["equiv", s(&laughs), "tlc:F a"], "aliases"),
+        (vec!["import", s(&huge), "-o", s(&out)], "--max-states"),
+        (vec!["import", s(&large), "-o", s(&out)], "--max-states"),
+        (vec!["equiv", s(&huge), "tlc:F a"], "--max-states"),
+    ];
+    for (args, says) in cases {
+        let (r, took) = tlc_limited(&args, 256);
+        refused(&r, says);
+        assert!(took < Duration::from_secs(1), "`tlc {}` took {took:?}", r.args);
+        assert!(!out.exists());
+    }
+    // the same budgets for the library's readers (Python's import_hoa / import_lomap)
+    let source = tlc::span::Source::new("huge.hoa", two_states(2_000_000_000));
+    let parsed = tlc::hoa::parse_hoa(&source).unwrap();
+    let e =
+        tlc::hoa::to_dfa(&parsed[0], tlc::hoa::Reading::Auto, tlc::automaton::DEFAULT_MAX_STATES)
+            .unwrap_err();
+    assert!(e.message().contains("2000000000 states"), "{}", e.message());
+    let e = tlc::lomap::from_lomap(&tlc::span::Source::new("laughs.yaml", yaml)).unwrap_err();
+    assert!(e.message().contains("aliases"), "{}", e.message());
+}
+
+/// `F p1 & F p2 & … & F pn`.
+fn conj_f(n: usize) -> String {
+    (1..=n).map(|i| format!("F p{i}")).collect::<Vec<_>>().join(" & ")
+}
+
+/// Row 7: `--timeout 2` stops each costly construction within 3 s of wall time, with exit 2
+/// and no output file: a state whose expansion is costly (16 disjoined pairs), guards of a
+/// 30-atom formula, 100 000 inline comparisons, and the serialisation of conj-F 16 (65 536
+/// states and 3^16 edges, when the construction itself finishes in time). The clock is read
+/// by time (a timer thread), not by states.
+#[test]
+fn timeout_bounds_every_construction() {
+    let dir = scratch("timeout");
+    let pairs = (0..16).map(|i| format!("(F a{i} & F b{i})")).collect::<Vec<_>>().join(" | ");
+    // a guard over 30 atoms with 2^15 prime implicants (a conjunction of 15 disjunctions)
+    let cnf = (1..=15).map(|i| format!("(a{i} | b{i})")).collect::<Vec<_>>().join(" & ");
+    let cnf = format!("F ({cnf})");
+    let comparisons = (0..100_000).map(|i| format!("F (x > {i})")).collect::<Vec<_>>().join(" & ");
+    let comparisons_file = dir.join("comparisons.tl");
+    std::fs::write(&comparisons_file, format!("var x;\ntask main = {comparisons};\n")).unwrap();
+    let cases: Vec<(&str, Vec<String>)> = vec![
+        ("conj-F 16", vec!["-e".into(), conj_f(16)]),
+        ("16 disjoined pairs", vec!["-e".into(), pairs]),
+        ("a 30-atom guard", vec!["-e".into(), cnf]),
+        ("100 000 comparisons", vec![s(&comparisons_file).to_string()]),
+    ];
+    for (what, input) in cases {
+        let out = dir.join("out.json");
+        let mut args: Vec<&str> = vec!["compile"];
+        args.extend(input.iter().map(String::as_str));
+        args.extend(["-o", s(&out), "--timeout", "2"]);
+        let start = Instant::now();
+        let r = finish(
+            spawn(&args.iter().map(OsStr::new).collect::<Vec<_>>()),
+            format!("compile {what} --timeout 2"),
+            Duration::from_secs(60),
+        );
+        let took = start.elapsed();
+        clean(&r);
+        assert_eq!(r.code, Some(2), "{what}: {}", r.stderr);
+        assert!(took < Duration::from_secs(3), "{what}: stopped after {took:?}:\n{}", r.stderr);
+        assert!(!out.exists(), "{what}: an output file was written");
+        no_debris(&dir);
+        notice(&format!("{what}: exit 2 after {took:.2?}: {}", r.stderr.lines().next().unwrap()));
+    }
+}
+
+/// Row 7: a `--timeout` too large for the clock is refused by every command, not a panic.
+#[test]
+fn timeout_too_large_is_refused_by_every_command() {
+    let dir = scratch("timeout-large");
+    let i = inputs(&dir);
+    let out = s(&dir.join("out")).to_string();
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["compile", "-e", "F a", "-o", "-"],
+        vec!["check", s(&i.spec), s(&i.csv)],
+        vec!["stats", s(&i.artifact)],
+        vec!["dot", s(&i.artifact)],
+        vec!["hoa", s(&i.artifact)],
+        vec!["lomap", s(&i.artifact)],
+        vec!["rm", s(&i.artifact)],
+        vec!["import", s(&i.hoa), "-o", &out],
+        vec!["equiv", s(&i.hoa), s(&i.hoa)],
+        vec![
+            "train",
+            "--env",
+            "grid",
+            "--fsa",
+            s(&i.artifact),
+            "--config",
+            s(&i.toml),
+            "--out",
+            &out,
+        ],
+        vec!["demo", "--out", &out],
+    ];
+    for c in commands {
+        for t in ["1e19", "1e300"] {
+            let mut args = c.clone();
+            args.extend(["--timeout", t]);
+            refused(&tlc(&args), "--timeout");
+        }
+    }
+    assert!(!dir.join("out").exists());
+}
+
+/// Row 12: a temporary file left by a process killed in the middle of a write is removed by
+/// the next write of the same output; one of a process that still runs is not.
+#[test]
+fn stale_temporaries_of_dead_processes_are_removed() {
+    let dir = scratch("stale");
+    let out = dir.join("out.json");
+    // above the kernel's largest PID (2^22), so no process has it
+    let dead = dir.join(".out.json.tmp4194400");
+    let alive = dir.join(format!(".out.json.tmp{}", std::process::id()));
+    let other = dir.join(".other.json.tmp4194400");
+    for f in [&dead, &alive, &other] {
+        std::fs::write(f, "half a file").unwrap();
+    }
+    worked(&tlc(&["compile", "-e", "F a", "-o", s(&out)]));
+    assert!(out.exists());
+    assert!(!dead.exists(), "the dead process's temporary file is still there");
+    assert!(alive.exists(), "a running process's temporary file was removed");
+    assert!(other.exists(), "another output's temporary file was removed");
+}
+
+/// Row 12: `tlc demo` refuses an existing, non-empty --out unless --force, as `tlc train`
+/// refuses an existing run.
+#[test]
+fn demo_refuses_an_existing_directory() {
+    let dir = scratch("demo-existing");
+    let out = dir.join("tlc-demo");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let r = tlc(&["demo", "--seeds", "1", "--out", s(&out)]);
+    refused(&r, "already exists and is not empty");
+    assert!(r.stderr.contains("--force"), "{}", r.stderr);
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 1);
+}

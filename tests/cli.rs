@@ -592,3 +592,197 @@ fn a_hierarchy_is_equivalent_to_its_flat_composition() {
     let o = tlc(&["equiv", &format!("{}#phi2", h.to_str().unwrap()), f.to_str().unwrap()], None);
     assert_eq!(o.status.code(), Some(1), "{}{}", text(&o.stdout), text(&o.stderr));
 }
+
+/// Issue 26, row 9: the README's `tlc equiv spec.tl#main lomap.yaml` holds for the README's
+/// grid spec: `tlc lomap`, `tlc hoa` and `tlc rm` export a hierarchy as its flat composition
+/// and say so.
+#[test]
+fn exports_of_a_hierarchy_are_its_flat_composition() {
+    let (fsa, flat_fsa) = (tmp("i26-grid.json"), tmp("i26-grid-flat.json"));
+    let p = |p: &std::path::PathBuf| p.to_str().unwrap().to_string();
+    assert_eq!(tlc(&["compile", GRID, "-o", &p(&fsa)], None).status.code(), Some(0));
+    let out = tlc(&["compile", GRID, "--flat", "-o", &p(&flat_fsa)], None);
+    assert_eq!(out.status.code(), Some(0));
+    for art in [&fsa, &flat_fsa] {
+        let (yaml, json, hoa, rm) =
+            (tmp("i26-lomap.yaml"), tmp("i26-lomap.json"), tmp("i26.hoa"), tmp("i26.rm"));
+        // the README's commands
+        assert_eq!(tlc(&["lomap", &p(art), "-o", &p(&yaml)], None).status.code(), Some(0));
+        let out = tlc(&["lomap", &p(art), "--format", "json", "-o", &p(&json)], None);
+        assert_eq!(out.status.code(), Some(0));
+        assert_eq!(tlc(&["hoa", &p(art), "-o", &p(&hoa)], None).status.code(), Some(0));
+        let yaml_text = std::fs::read_to_string(&yaml).unwrap();
+        let hoa_text = std::fs::read_to_string(&hoa).unwrap();
+        if art == &fsa {
+            assert!(
+                yaml_text.starts_with("# tlc: the flat composition of hierarchical task `main`"),
+                "{yaml_text}"
+            );
+            assert!(
+                hoa_text.contains("/* tlc: the flat composition of hierarchical task `main`"),
+                "{hoa_text}"
+            );
+            assert!(hoa_text.contains("name: \"main.flat (flat composition)\""), "{hoa_text}");
+            assert_eq!(hoa_text.matches("HOA: v1").count(), 1, "one automaton: {hoa_text}");
+            assert_eq!(tlc(&["rm", &p(art), "-o", &p(&rm)], None).status.code(), Some(0));
+            let rm_text = std::fs::read_to_string(&rm).unwrap();
+            assert!(rm_text.lines().next().unwrap().contains("flat composition"), "{rm_text}");
+        }
+        assert!(std::fs::read_to_string(&json).unwrap().contains("\"name\": \"main.flat\""));
+        for exported in [&yaml, &json, &hoa] {
+            let spec_main = format!("{GRID}#main");
+            let out = tlc(&["equiv", &spec_main, &p(exported)], None);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{} {}: {}{}",
+                p(art),
+                p(exported),
+                text(&out.stdout),
+                text(&out.stderr)
+            );
+        }
+        // a sub-task alone is still itself
+        let out = tlc(&["hoa", &p(art), "--task", "phi2", "-o", &p(&hoa)], None);
+        assert_eq!(out.status.code(), Some(0));
+        let hoa_text = std::fs::read_to_string(&hoa).unwrap();
+        assert!(!hoa_text.contains("flat composition"), "{hoa_text}");
+        let out = tlc(&["equiv", &format!("{GRID}#phi2"), &p(&hoa)], None);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+    }
+}
+
+/// Issue 26, row 5: every writer handles an automaton of 64 atoms (`tlc hoa` panicked above
+/// 32); the writers with a smaller limit of their own say so.
+#[test]
+fn writers_handle_64_atoms() {
+    let (f, hoa) = (tmp("i26-forty.json"), tmp("i26-forty.hoa"));
+    let p = |p: &std::path::PathBuf| p.to_str().unwrap().to_string();
+    let out = tlc(&["compile", "--flat", "fixtures/specs/forty.tl", "-o", &p(&f)], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = tlc(&["hoa", &p(&f), "-o", &p(&hoa)], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = tlc(&["equiv", &p(&hoa), &format!("{}#main.flat", p(&f))], None);
+    assert_eq!(out.status.code(), Some(0), "{}{}", text(&out.stdout), text(&out.stderr));
+    // 64 atoms, the most an automaton reads
+    let formula = (0..64).map(|i| format!("F p{i}")).collect::<Vec<_>>().join(" | ");
+    let (wide, wide_hoa) = (tmp("i26-wide.json"), tmp("i26-wide.hoa"));
+    let out = tlc(&["compile", "-e", &formula, "-o", &p(&wide)], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let out = tlc(&["hoa", &p(&wide), "-o", &p(&wide_hoa)], None);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let hoa_text = std::fs::read_to_string(&wide_hoa).unwrap();
+    assert!(hoa_text.contains("AP: 64") && hoa_text.contains("63"), "{hoa_text}");
+    let out = tlc(&["equiv", &p(&wide_hoa), &format!("tlc:{formula}")], None);
+    assert_eq!(out.status.code(), Some(0), "{}{}", text(&out.stdout), text(&out.stderr));
+    let w = p(&wide);
+    for args in [vec!["dot", w.as_str(), "-o", "-"], vec!["stats", w.as_str()]] {
+        let out = tlc(&args, None);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", text(&out.stderr));
+    }
+    // Lomap lists every valuation (at most 16 atoms), reward machines name atoms by letters
+    // (at most 52): refusals that say so, not panics
+    for (cmd, says) in [("lomap", "at most 16 atoms"), ("rm", "52")] {
+        let out = tlc(&[cmd, &p(&wide), "-o", "-"], None);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {}", text(&out.stderr));
+        assert!(text(&out.stderr).contains(says), "{cmd}: {}", text(&out.stderr));
+    }
+}
+
+/// Issue 26, row 10: messages that say what is wrong.
+#[test]
+fn messages_say_what_is_wrong() {
+    let p = |p: &std::path::PathBuf| p.to_str().unwrap().to_string();
+    let err = |o: &Output| text(&o.stderr);
+    // `^`: powers are not in the language
+    let o = tlc(&["compile", "-", "-o", "-"], Some("var x; pred A = x^2 < 3; task main = F A;"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("unexpected character `^`") || err(&o).contains("unexpected character")
+    );
+    assert!(
+        err(&o).contains("powers are not in the language") && err(&o).contains("x * x"),
+        "{}",
+        err(&o)
+    );
+    // a reward machine given to `tlc import`
+    let (fsa, rm, out) = (tmp("i26-msg.json"), tmp("i26-msg.rm"), tmp("i26-msg-out.json"));
+    assert_eq!(
+        tlc(&["compile", "-e", "F (a & X F b)", "-o", &p(&fsa)], None).status.code(),
+        Some(0)
+    );
+    assert_eq!(tlc(&["rm", &p(&fsa), "-o", &p(&rm)], None).status.code(), Some(0));
+    let o = tlc(&["import", &p(&rm), "-o", &p(&out)], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("looks like a reward machine") && !err(&o).contains("malformed YAML"),
+        "{}",
+        err(&o)
+    );
+    assert!(!out.exists());
+    // `[q] log_every = 0`: that field, located
+    let cfg = tmp("i26-log-every.toml");
+    std::fs::write(&cfg, "[q]\nupdates = 100\nlog_every = 0\n").unwrap();
+    let o = tlc(
+        &[
+            "train",
+            "--env",
+            "grid",
+            "--fsa",
+            &p(&fsa),
+            "--config",
+            &p(&cfg),
+            "--out",
+            &p(&tmp("i26-run")),
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("q.log_every: must be positive"), "{}", err(&o));
+    assert!(err(&o).contains("log_every = 0") && err(&o).contains('^'), "{}", err(&o));
+    // Lomap `props: {H: 2^63}` (9223372036854775808) is a bit; 2^64 is out of range
+    let lomap = |bit: &str| {
+        format!(
+            "props: {{H: {bit}}}\ngraph:\n  nodes: {{q0: {{}}, q1: {{}}}}\n  edges:\n  - [q0, q1, {{input: !!set {{{bit}: null}}}}]\n  - [q0, q0, {{input: !!set {{0: null}}}}]\n  - [q1, q1, {{input: !!set {{0: null, {bit}: null}}}}]\ninit: {{q0: 1}}\nfinal: !!set {{q1: null}}\n"
+        )
+    };
+    let yaml = tmp("i26-bits.yaml");
+    std::fs::write(&yaml, lomap("9223372036854775808")).unwrap();
+    let o = tlc(&["equiv", &p(&yaml), "tlc:F H"], None);
+    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), err(&o));
+    std::fs::write(&yaml, lomap("18446744073709551616")).unwrap();
+    let o = tlc(&["equiv", &p(&yaml), "tlc:F H"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("$.props.H") && err(&o).contains("out of range"), "{}", err(&o));
+    std::fs::write(&yaml, lomap("3")).unwrap();
+    let o = tlc(&["equiv", &p(&yaml), "tlc:F H"], None);
+    assert!(err(&o).contains("`3` is not a power of two"), "{}", err(&o));
+    // `tlc dot` of an imported HOA is no flat composition
+    let (hoa, imported) = (tmp("i26-dot.hoa"), tmp("i26-dot.json"));
+    assert_eq!(tlc(&["hoa", &p(&fsa), "-o", &p(&hoa)], None).status.code(), Some(0));
+    assert_eq!(tlc(&["import", &p(&hoa), "-o", &p(&imported)], None).status.code(), Some(0));
+    let o = tlc(&["dot", &p(&imported)], None);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(!text(&o.stdout).contains("flat composition"), "{}", text(&o.stdout));
+    assert!(text(&o.stdout).contains("(imported automaton)"), "{}", text(&o.stdout));
+    // `--reading` with no HOA operand
+    let o = tlc(&["equiv", "--reading", "buchi", "tlc:F a", "spot:F a"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("--reading applies to HOA automata"), "{}", err(&o));
+    let o = tlc(&["equiv", "--reading", "buchi", &p(&hoa), "spot:F(a & XFb)"], None);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    // an edited formula: the artifact is inconsistent, by JSON path (not a bug in tlc)
+    let grid = tmp("i26-edited.json");
+    assert_eq!(tlc(&["compile", GRID, "-o", &p(&grid)], None).status.code(), Some(0));
+    let edited =
+        std::fs::read_to_string(&grid).unwrap().replace("\"F (C & F D)\"", "\"F (D & F C)\"");
+    std::fs::write(&grid, edited).unwrap();
+    let o = tlc(&["check", &p(&grid), SUCCESS, "--task", "phi2"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("$.tasks[1].formula") && err(&o).contains("inconsistent"),
+        "{}",
+        err(&o)
+    );
+    assert!(!err(&o).contains("bug in tlc"), "{}", err(&o));
+}

@@ -1,6 +1,19 @@
 //! The JSON layout of artifact version 1 (documented in `grammar/artifact-v1.md`).
 
-use serde::{Deserialize, Serialize};
+use serde::ser::SerializeSeq;
+use serde::{Deserialize, Serialize, Serializer};
+
+/// A list written element by element with the deadline polled before each
+/// ([`crate::automaton::poll`]): the serialisation of a huge automaton stays within
+/// `--timeout`. The bytes are those of the derived serialisation.
+fn polled<T: Serialize, S: Serializer>(items: &[T], s: S) -> Result<S::Ok, S::Error> {
+    let mut seq = s.serialize_seq(Some(items.len()))?;
+    for item in items {
+        crate::automaton::poll();
+        seq.serialize_element(item)?;
+    }
+    seq.end()
+}
 
 /// The format label every artifact starts with.
 pub const FORMAT: &str = "tlc-fsa";
@@ -81,7 +94,9 @@ pub enum AtomJson {
 #[serde(deny_unknown_fields)]
 pub struct AutomatonJson {
     pub initial: u32,
+    #[serde(serialize_with = "polled")]
     pub states: Vec<StateJson>,
+    #[serde(serialize_with = "polled")]
     pub edges: Vec<EdgeJson>,
 }
 

@@ -36,12 +36,14 @@ pub struct CompiledTask {
 }
 
 impl CompiledTask {
-    /// The task's title in the exports (`tlc dot`, `tlc hoa`): `name: formula`, or
-    /// `name (flat composition)`.
+    /// The task's title in the exports (`tlc dot`, `tlc hoa`): `name: formula`,
+    /// `name (flat composition)`, or `name (imported automaton)` for an automaton read from a
+    /// HOA or Lomap file, which has neither formula nor hierarchy.
     pub fn title(&self) -> String {
-        match &self.formula {
-            Some(f) => format!("{}: {f}", self.name),
-            None => format!("{} (flat composition)", self.name),
+        match (&self.formula, self.composition_of) {
+            (Some(f), _) => format!("{}: {f}", self.name),
+            (None, Some(_)) => format!("{} (flat composition)", self.name),
+            (None, None) => format!("{} (imported automaton)", self.name),
         }
     }
 }
@@ -174,6 +176,42 @@ impl Artifact {
         crate::automaton::task_order(&self.automata(), root)
     }
 
+    /// Whether task `t` reads other tasks (a hierarchy's inner node).
+    pub fn is_hierarchical(&self, t: TaskId) -> bool {
+        self.tasks[t.index()].automaton.atoms.iter().any(|a| matches!(a, Atom::Task(_)))
+    }
+
+    /// The flat composition of task `t` (one automaton over predicates that accepts where
+    /// `t` does; SPEC 4): the artifact's own when it has one (`--flat`), else composed here
+    /// (at most `max_states` states). `None` when `t` reads no task: it is flat itself.
+    pub fn flat_task(&self, t: TaskId, max_states: usize) -> Result<Option<CompiledTask>> {
+        if !self.is_hierarchical(t) {
+            return Ok(None);
+        }
+        if let Some(flat) = self.tasks.iter().find(|u| u.composition_of == Some(t)) {
+            return Ok(Some(flat.clone()));
+        }
+        let automaton = crate::automaton::flatten(&self.automata(), t.index(), max_states)?;
+        let atom_names = automaton
+            .atoms
+            .iter()
+            .map(|a| match a {
+                Atom::Pred(p) => self.preds[p.index()]
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("({})", self.pred_texts[p.index()])),
+                Atom::Task(_) => unreachable!("a flat composition reads predicates"),
+            })
+            .collect();
+        Ok(Some(CompiledTask {
+            name: format!("{}.flat", self.tasks[t.index()].name),
+            formula: None,
+            composition_of: Some(t),
+            automaton,
+            atom_names,
+        }))
+    }
+
     /// The task named `name`, or the root.
     pub fn select_task(&self, name: Option<&str>) -> Result<TaskId> {
         let Some(name) = name else { return Ok(self.root) };
@@ -228,6 +266,7 @@ impl Artifact {
 
     /// The artifact as JSON (pretty-printed, deterministic: the same input gives the same bytes).
     pub fn to_json(&self) -> String {
+        crate::automaton::set_phase(crate::automaton::Phase::Writing);
         let json = ArtifactJson {
             format: FORMAT.to_string(),
             version: VERSION,
@@ -267,7 +306,18 @@ impl Artifact {
     }
 
     /// Reads and validates an artifact; errors name the JSON path of what is wrong.
+    ///
+    /// Every artifact `tlc compile` writes reads back: a predicate's expression may nest as
+    /// deep as the spec language lets it ([`crate::syntax::NEST_LIMIT`] levels), which in JSON
+    /// is up to [`JSON_NEST_LIMIT`] levels, far past serde_json's own recursion limit (128).
+    /// The text is checked against that limit first (an error located at the first bracket
+    /// past it), then read without serde_json's limit on a stack of its own.
     pub fn from_json(source: &Arc<Source>) -> Result<Artifact> {
+        check_json_nesting(source)?;
+        stacker::grow(READ_STACK, || Artifact::read_json(source))
+    }
+
+    fn read_json(source: &Arc<Source>) -> Result<Artifact> {
         if source.text().trim().is_empty() {
             return Err(Error::new(
                 ErrorKind::BadArtifact,
@@ -278,7 +328,14 @@ impl Artifact {
             )
             .with_help("an artifact is what `tlc compile SPEC.tl -o fsa.json` writes"));
         }
-        let value: serde_json::Value = serde_json::from_str(source.text()).map_err(|e| {
+        let value: serde_json::Value = {
+            use serde::Deserialize;
+            let mut de = serde_json::Deserializer::from_str(source.text());
+            // the depth was checked by `check_json_nesting`, and the stack is ours
+            de.disable_recursion_limit();
+            serde_json::Value::deserialize(&mut de).and_then(|v| de.end().map(|()| v))
+        }
+        .map_err(|e| {
             // serde_json counts lines from 1 and columns in bytes from 1
             let lines = source.text().split('\n').count();
             let line_start = source.line_start(e.line().clamp(1, lines));
@@ -324,6 +381,54 @@ impl Artifact {
         })?;
         Loader { bad: &bad }.artifact(json)
     }
+}
+
+/// The deepest JSON nesting an artifact may have: an expression level takes at most 3 JSON
+/// levels (`{"call": {"args": [...]}}`), below 4 of the artifact itself (`$`, `predicates`,
+/// one predicate, `lhs`), with room for the loader to name an expression too deep by its path.
+pub const JSON_NEST_LIMIT: usize = 3 * (crate::syntax::NEST_LIMIT + 4) + 8;
+
+/// The stack [`Artifact::from_json`] reads on (the reader and the drop of the JSON tree
+/// recurse once per level).
+const READ_STACK: usize = 64 << 20;
+
+/// Fails, located, at the first `[` or `{` nested deeper than [`JSON_NEST_LIMIT`] (outside
+/// strings).
+fn check_json_nesting(source: &Arc<Source>) -> Result<()> {
+    let (mut depth, mut in_string, mut escaped) = (0usize, false, false);
+    for (i, b) in source.text().bytes().enumerate() {
+        if in_string {
+            match b {
+                _ if escaped => escaped = false,
+                b'\\' => escaped = true,
+                b'"' => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > JSON_NEST_LIMIT {
+                    return Err(Error::at(
+                        ErrorKind::TooDeep,
+                        "the artifact's JSON is nested too deeply",
+                        source,
+                        Span::new(i, i + 1),
+                        format!("more than {JSON_NEST_LIMIT} levels deep"),
+                    )
+                    .with_help(format!(
+                        "tlc writes at most {JSON_NEST_LIMIT} levels (expressions nest at most {} levels in a spec): the file was not written by tlc compile, or was edited",
+                        crate::syntax::NEST_LIMIT
+                    )));
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -373,16 +478,20 @@ fn task_json(t: &CompiledTask) -> TaskJson {
         automaton: AutomatonJson {
             initial: 0,
             states: (0..a.len() as u32)
-                .map(|q| StateJson {
-                    accepting: a.is_accepting(q),
-                    trap: a.trap() == Some(q),
-                    progress: guard_json(&a.progress_guard(q), k, &t.atom_names),
+                .map(|q| {
+                    crate::automaton::poll();
+                    StateJson {
+                        accepting: a.is_accepting(q),
+                        trap: a.trap() == Some(q),
+                        progress: guard_json(&a.progress_guard(q), k, &t.atom_names),
+                    }
                 })
                 .collect(),
             edges: a
                 .edges()
                 .iter()
                 .map(|e| {
+                    crate::automaton::poll();
                     let g = guard_json(&e.guard, k, &t.atom_names);
                     EdgeJson { from: e.from, to: e.to, guard: g.guard, cubes: g.cubes }
                 })
@@ -496,7 +605,22 @@ impl Loader<'_> {
     }
 
     fn expr(&self, e: &ExprJson, path: &str, vars: usize) -> Result<Expr> {
-        let sub = |e: &ExprJson, p: &str| self.expr(e, &format!("{path}.{p}"), vars);
+        self.expr_at(e, path, vars, 1)
+    }
+
+    /// An expression `depth` levels deep (1 for a predicate's side).
+    fn expr_at(&self, e: &ExprJson, path: &str, vars: usize, depth: usize) -> Result<Expr> {
+        if depth > crate::syntax::NEST_LIMIT {
+            return Err((self.bad)(
+                path,
+                format!(
+                    "the expression nests more than {} levels, the spec language's limit",
+                    crate::syntax::NEST_LIMIT
+                ),
+            )
+            .with_help("tlc never writes such an expression: the file was edited"));
+        }
+        let sub = |e: &ExprJson, p: &str| self.expr_at(e, &format!("{path}.{p}"), vars, depth + 1);
         Ok(match e {
             ExprJson::Num(v) if v.is_finite() => Expr::Num(*v),
             ExprJson::Num(_) => {

@@ -311,6 +311,8 @@ impl Manager {
                     stack.push(Frame::Call(f0, g0));
                 }
                 Frame::Build(v, f, g) => {
+                    // past the deadline, one costly operation is cancelled (limits.rs)
+                    super::limits::poll();
                     let high = results.pop().expect("the high result");
                     let low = results.pop().expect("the low result");
                     let r = self.mk(v, low, high);

@@ -299,6 +299,7 @@ pub fn compose(
     accept: impl Fn(&[bool]) -> bool,
     limits: &Limits,
 ) -> Result<Dfa> {
+    crate::automaton::set_phase(crate::automaton::Phase::Minimising);
     let mut successors = Successors::new(components, atoms);
     let mut ids: FxHashMap<Vec<u32>, u32> = FxHashMap::default();
     let mut states: Vec<Vec<u32>> = vec![vec![0; components.len()]];
@@ -507,6 +508,7 @@ impl Symbolic {
         let mut order: Vec<u64> = Vec::new();
         let mut i = 0;
         while i < representative.len() {
+            crate::automaton::poll();
             let s = representative[i];
             // the edges into each block joined: (block, label)
             by_block.clear();
@@ -605,6 +607,7 @@ impl Symbolic {
         let mut groups: Vec<(u32, usize, usize)> = Vec::new();
         let mut round = 0u32;
         while let Some(splitter) = work.pop_front() {
+            crate::automaton::poll();
             if blocks.len() == reachable.len() {
                 break; // every block is one state: nothing is left to split
             }

@@ -336,6 +336,7 @@ impl Guards {
             let mut out: Vec<Cube> = both.to_vec();
             for (cofactor, other, value) in [(f0, f1, 0u64), (f1, f0, 1u64)] {
                 for p in self.primes(cofactor)?.iter() {
+                    super::limits::poll();
                     if !self.bdd.contains_cube(other, p.care, p.value) {
                         out.push(Cube::new(p.care | 1 << x, p.value | value << x));
                     }
@@ -432,6 +433,8 @@ impl Guards {
     /// An irredundant sum of products between `lower` and `upper`, and the function it
     /// computes.
     fn isop(&mut self, lower: u32, upper: u32) -> (Vec<Cube>, u32) {
+        // (the operations below are mostly cached: the deadline is polled here too)
+        super::limits::poll();
         if lower == FALSE {
             return (Vec::new(), FALSE);
         }
@@ -491,6 +494,7 @@ fn drop_redundant(mut cubes: Vec<Cube>) -> Vec<Cube> {
     let mut rest = Vec::with_capacity(cubes.len());
     while i > 0 {
         i -= 1;
+        super::limits::poll();
         if covered_by_the_others(&cubes, i, &mut rest) {
             cubes.remove(i);
         }
@@ -513,6 +517,7 @@ fn covers_cube(cubes: &[Cube], c: Cube) -> bool {
 /// with the unate shortcut (a sum in which no variable appears in both polarities is `true`
 /// only if it holds the empty cube).
 fn tautology(cubes: &[Cube]) -> bool {
+    super::limits::poll();
     if cubes.iter().any(|c| c.care == 0) {
         return true;
     }

@@ -17,7 +17,7 @@ mod translate;
 pub use dfa::{compose, too_many_states, Component, Dfa, Nfa, Successors, Wire};
 pub use guard::{Cube, Guard, GuardSyntax, Guards, MAX_PRIMES};
 pub use letters::{Input, Letters};
-pub use limits::{set_deadline, Limits};
+pub use limits::{cancelled, check_deadline, poll, set_deadline, set_phase, Limits, Phase};
 pub use run::{omega_difference, shortest_difference, task_order, Alphabet, Lasso, Monitor};
 pub use translate::translate;
 
@@ -114,6 +114,7 @@ impl Automaton {
     /// of the edge list while the first minimises: writing a fresh page costs about as much
     /// as minimising its edges, and this way the two overlap.
     fn minimal(dfa: dfa::Symbolic) -> Automaton {
+        limits::set_phase(limits::Phase::Minimising);
         let bound = dfa.edge_count();
         let mut edges: Vec<Edge> = Vec::with_capacity(bound);
         let minimal = if bound * std::mem::size_of::<Edge>() < PREFAULT_BYTES {
@@ -137,9 +138,11 @@ impl Automaton {
     /// them).
     fn of_minimal(minimal: dfa::Symbolic, mut edges: Vec<Edge>) -> Automaton {
         let dfa::Symbolic { atoms, bdd, out, accepting } = minimal;
+        limits::set_phase(limits::Phase::Guards);
         let mut guards = Guards::with_manager(atoms, bdd);
         for (s, state_edges) in out.iter().enumerate() {
             for &(to, label) in state_edges {
+                limits::poll();
                 edges.push(Edge { from: s as u32, to, guard: guards.guard_of_label(label) });
             }
         }

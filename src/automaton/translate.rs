@@ -66,6 +66,7 @@ pub(crate) fn translate_symbolic(
     atoms: &[Atom],
     limits: &Limits,
 ) -> Result<Symbolic> {
+    super::limits::set_phase(super::limits::Phase::Translating);
     let mut t = Translator::new(atoms);
     let initial = t.state_of(formula)?;
     let mut ids: FxHashMap<u32, u32> = FxHashMap::default();
@@ -593,6 +594,7 @@ impl Translator {
     fn expand_state(&mut self, state: u32) -> Result<u32> {
         let mut stack = vec![state];
         while let Some(&p) = stack.last() {
+            super::limits::poll();
             if Manager::is_terminal(p) || self.state_expansions.contains_key(&p) {
                 stack.pop();
                 continue;

@@ -81,7 +81,7 @@ struct Explicit {
     edges: Vec<(u32, Letters, u32, Vec<u32>)>,
 }
 
-fn explicit(aut: &HoaAutomaton) -> Result<Explicit> {
+fn explicit(aut: &HoaAutomaton, max_states: usize) -> Result<Explicit> {
     let atoms = aut.aps.len();
     if atoms > MAX_ATOMS {
         return Err(refuse(
@@ -97,6 +97,24 @@ fn explicit(aut: &HoaAutomaton) -> Result<Explicit> {
             .max()
             .unwrap_or(0),
     );
+    // the declared count (or the highest state number) against the bound, before anything
+    // of that size is allocated (issue 26: `States: 2000000000` over two states)
+    if states > max_states {
+        let declared = match aut.states {
+            Some(n) if n as usize == states => format!("declares {states} states (`States:`)"),
+            _ => format!("numbers a state {}", states - 1),
+        };
+        return Err(Error::new(
+            ErrorKind::TooLarge,
+            format!(
+                "automaton{}: {declared}, more than the bound of {max_states} states",
+                aut.name.as_deref().map(|n| format!(" `{n}`")).unwrap_or_default()
+            ),
+        )
+        .with_help(
+            "raise the bound with --max-states N, if the file really has that many states",
+        ));
+    }
     if aut.start.iter().any(|s| s.len() > 1)
         || aut.body.iter().any(|s| s.edges.iter().any(|e| e.targets.len() > 1))
     {
@@ -143,7 +161,7 @@ fn finite_shape(aut: &HoaAutomaton) -> bool {
 
 /// The automaton's language over finite, non-empty words as a DFA over its APs (bit i is AP i).
 pub fn to_dfa(aut: &HoaAutomaton, reading: Reading, max_states: usize) -> Result<Dfa> {
-    let x = explicit(aut)?;
+    let x = explicit(aut, max_states)?;
     let sets = inf_sets(&aut.acceptance);
     let finite_shape = finite_shape(aut);
     let deterministic = x.start.len() == 1 && {

@@ -5,7 +5,7 @@
 //! `Acceptance: 1 Inf(0)` with the accepting state marked `{0}`. The same text is Spot's
 //! `--to-finite` convention for DFAs (final states carry `{0}`), so both readings agree.
 
-use crate::automaton::{Automaton, Guard, GuardSyntax};
+use crate::automaton::{Automaton, Guard, GuardSyntax, MAX_ATOMS};
 
 /// Quotes a string for HOA (`"` and `\` escaped).
 pub fn quote(s: &str) -> String {
@@ -14,7 +14,8 @@ pub fn quote(s: &str) -> String {
 
 /// A guard as a HOA label over AP indices: `0&!1 | 2`, `t`, `f`.
 pub fn label(guard: &Guard) -> String {
-    let indices: Vec<String> = (0..32).map(|i: u32| i.to_string()).collect();
+    // Every atom an automaton can read (issue 26: this was 32, and `tlc hoa` panicked above).
+    let indices: Vec<String> = (0..MAX_ATOMS).map(|i| i.to_string()).collect();
     guard.write(&indices, &GuardSyntax::HOA)
 }
 

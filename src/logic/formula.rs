@@ -225,9 +225,11 @@ impl Formula {
 
     /// The atoms of the formula, each once, in the order a left-to-right reading meets them.
     pub fn atoms(&self) -> Vec<Atom> {
+        // (a set beside the list: a linear search made 100 000 atoms quadratic, issue 26)
+        let mut seen = rustc_hash::FxHashSet::default();
         let mut out = Vec::new();
         self.visit_literals(&mut |l| {
-            if !out.contains(&l.atom) {
+            if seen.insert(l.atom) {
                 out.push(l.atom);
             }
         });

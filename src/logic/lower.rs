@@ -233,6 +233,8 @@ struct Lowerer<'a> {
     preds: Vec<Predicate>,
     const_values: Vec<ConstState>,
     free_props: HashMap<String, PredId>,
+    /// The inline (unnamed) predicates by [`pred_hash`].
+    inline: HashMap<u64, Vec<usize>>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -245,6 +247,7 @@ impl<'a> Lowerer<'a> {
             preds: Vec::new(),
             const_values: Vec::new(),
             free_props: HashMap::new(),
+            inline: HashMap::new(),
         }
     }
 
@@ -434,9 +437,14 @@ impl<'a> Lowerer<'a> {
 
     fn inline_pred(&mut self, c: &Comparison) -> Result<PredId> {
         let pred = self.comparison(c)?;
-        if let Some(i) = self.preds.iter().position(|p| p.name.is_none() && *p == pred) {
+        // equal inline comparisons are one predicate: looked up by a hash that agrees with
+        // `==` (issue 26: a linear search made 100 000 comparisons quadratic)
+        let key = pred_hash(&pred);
+        let same = self.inline.entry(key).or_default();
+        if let Some(&i) = same.iter().find(|&&i| self.preds[i] == pred) {
             return Ok(PredId(i as u32));
         }
+        same.push(self.preds.len());
         self.preds.push(pred);
         Ok(PredId(self.preds.len() as u32 - 1))
     }
@@ -516,6 +524,7 @@ impl<'a> Lowerer<'a> {
         negation: Option<Negation>,
         uses: &mut Vec<(Atom, Span)>,
     ) -> Result<Formula> {
+        crate::automaton::poll();
         let negated = negation.is_some();
         Ok(match &f.kind {
             FormulaKind::Const(b) => Formula::constant(*b != negated),
@@ -630,6 +639,39 @@ impl<'a> Lowerer<'a> {
             ))
         }
     }
+}
+
+/// A hash of a predicate's comparison that agrees with `==` (numbers by value: `0` and `-0`
+/// alike).
+fn pred_hash(p: &Predicate) -> u64 {
+    use std::hash::{Hash, Hasher};
+    fn expr(e: &Expr, h: &mut impl Hasher) {
+        // iteratively: expressions may nest as deep as the nesting limit
+        let mut stack = vec![e];
+        while let Some(e) = stack.pop() {
+            std::mem::discriminant(e).hash(h);
+            match e {
+                Expr::Num(v) => (if *v == 0.0 { 0.0f64 } else { *v }).to_bits().hash(h),
+                Expr::Var(v) => v.hash(h),
+                Expr::Neg(a) => stack.push(a),
+                Expr::Binary(op, a, b) => {
+                    std::mem::discriminant(op).hash(h);
+                    stack.push(b);
+                    stack.push(a);
+                }
+                Expr::Call(f, args) => {
+                    std::mem::discriminant(f).hash(h);
+                    args.len().hash(h);
+                    stack.extend(args.iter().rev());
+                }
+            }
+        }
+    }
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    std::mem::discriminant(&p.op).hash(&mut h);
+    expr(&p.lhs, &mut h);
+    expr(&p.rhs, &mut h);
+    h.finish()
 }
 
 /// How Spot would read `name` if it starts with operator capitals glued to an atom: `Fc` is

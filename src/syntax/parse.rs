@@ -203,6 +203,8 @@ impl<'a> Parser<'a> {
     }
 
     fn read_token(&self, i: In<'a>) -> Result<Next<'a>, nom::Err<PErr>> {
+        // `--timeout` bounds the reading of a huge input too (automaton::limits)
+        crate::automaton::poll();
         let i = skip_trivia(i).map_err(|rel| {
             let at = self.off(i) + rel;
             self.fatal(
@@ -238,7 +240,9 @@ impl<'a> Parser<'a> {
                     span,
                     "no token starts with this character",
                 );
-                Err(self.fatal(if c.is_ascii() {
+                Err(self.fatal(if c == '^' {
+                    e.with_help("powers are not in the language (yet): write `x * x` for x squared, or `sqrt(...)` and `norm(...)` for distances")
+                } else if c.is_ascii() {
                     e
                 } else {
                     e.with_help("names are ASCII; operators have ASCII, word and a few Unicode spellings (grammar/tl.ebnf): retype the character")

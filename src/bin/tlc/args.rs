@@ -250,6 +250,11 @@ pub struct DemoArgs {
     /// Seeds per variant (0, 1, …).
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub seeds: u64,
+
+    /// Replace what an existing, non-empty --out holds (without it, such a directory is
+    /// refused, as `tlc train` refuses an existing run).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// How HOA acceptance is read over finite words.

@@ -72,6 +72,8 @@ pub fn write_output(path: &str, text: &str) -> Result<()> {
             _ => Ok(()),
         };
     }
+    // nothing computed past --timeout is written
+    tlc::automaton::check_deadline()?;
     tlc::output::write(std::path::Path::new(path), text.as_bytes()).map_err(io)
 }
 

@@ -29,9 +29,19 @@ pub fn print_line(out: &mut impl Write, line: &str) -> tlc::Result<()> {
     }
 }
 
+/// The largest `--timeout`, in seconds.
+const MAX_TIMEOUT: f64 = 1e9;
+
 fn run(cli: Cli) -> tlc::Result<Outcome> {
-    input::refuse_overwrite(&cli.command)?;
     let timeout = match cli.timeout {
+        // A deadline past what the clock can hold would panic (issue 26: `--timeout 1e19`).
+        Some(t) if t > MAX_TIMEOUT && t.is_finite() => {
+            return Err(tlc::Error::new(
+                tlc::ErrorKind::Usage,
+                format!("--timeout {t} s is too large: at most {MAX_TIMEOUT:e} s (about 31 years)"),
+            )
+            .with_help("leave --timeout out to let a construction run without a deadline"))
+        }
         Some(t) if t.is_finite() && t > 0.0 => Some(std::time::Duration::from_secs_f64(t)),
         Some(t) => {
             return Err(tlc::Error::new(
@@ -41,9 +51,11 @@ fn run(cli: Cli) -> tlc::Result<Outcome> {
         }
         None => None,
     };
+    input::refuse_overwrite(&cli.command)?;
     tlc::automaton::set_deadline(timeout, std::io::IsTerminal::is_terminal(&std::io::stderr()));
     let mut out = std::io::stdout().lock();
-    match &cli.command {
+    // past --timeout, a construction is cancelled in the middle of a step (automaton::limits)
+    tlc::automaton::cancelled(|| match &cli.command {
         Command::Check(args) => cmd::check::run(args, &mut out),
         Command::Compile(args) => cmd::compile::run(args),
         Command::Stats(args) => cmd::stats::run(args),
@@ -57,7 +69,7 @@ fn run(cli: Cli) -> tlc::Result<Outcome> {
         Command::Plot(args) => cmd::plot::run(args),
         Command::Eval(args) => cmd::train::eval(args, &mut out),
         Command::Demo(args) => cmd::demo::run(args, &mut out),
-    }
+    })
 }
 
 fn main() -> ExitCode {

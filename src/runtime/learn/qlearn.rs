@@ -72,8 +72,15 @@ impl QConfig {
         if !self.initial.is_finite() {
             return bad("initial", "must be a finite number");
         }
-        if self.updates == 0 || self.log_every == 0 || self.epsilon_steps == 0 {
-            return bad("updates", "updates, log_every and epsilon_steps must be positive");
+        // each named by itself, so that the config reader puts the caret on its line
+        for (f, v) in [
+            ("updates", self.updates),
+            ("log_every", self.log_every),
+            ("epsilon_steps", self.epsilon_steps),
+        ] {
+            if v == 0 {
+                return bad(f, "must be positive");
+            }
         }
         Ok(())
     }

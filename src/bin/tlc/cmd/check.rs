@@ -17,6 +17,8 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
         return Err(Error::new(ErrorKind::Usage, "only one input can be read from standard input"));
     }
     let max = args.bound.max_states;
+    // whether the artifact was read from a file (rather than compiled by this run)
+    let mut read = false;
     let (spec, artifact, trace_path) = match (&args.formula, args.inputs.as_slice()) {
         (Some(formula), [trace]) => {
             if !overrides.is_empty() {
@@ -40,6 +42,7 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
                     ));
                 }
                 let artifact = Artifact::from_json(&source)?;
+                read = true;
                 (artifact.spec(), artifact, trace)
             } else {
                 let spec = tlc::load_spec(&source, &overrides)?;
@@ -66,6 +69,21 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
     let Judgement { satisfied, robustness, accepted, accepted_at } =
         artifact.judge(spec, task, &trace, Settings { rho_max: args.rho_max })?;
     let name = &artifact.tasks[task.index()].name;
+    if accepted != satisfied && read {
+        // the formula stored beside the automaton no longer states the automaton's language
+        let judged = artifact.tasks[task.index()].composition_of.unwrap_or(task).index();
+        return Err(Error::new(
+            ErrorKind::BadArtifact,
+            format!(
+                "{}: $.tasks[{judged}].formula: the task's automaton {} the trajectory but its formula `{}` is {} by it: the artifact is inconsistent (edited after tlc wrote it)",
+                artifact_name(&args.inputs),
+                if accepted { "accepts" } else { "rejects" },
+                artifact.tasks[judged].formula.as_deref().unwrap_or(""),
+                if satisfied { "satisfied" } else { "not satisfied" },
+            ),
+        )
+        .with_help("compile the spec again (`tlc compile SPEC.tl -o ...`) rather than edit an artifact"));
+    }
     if accepted != satisfied {
         return Err(Error::new(
             ErrorKind::Internal,
@@ -101,4 +119,9 @@ pub fn run(args: &CheckArgs, out: &mut impl Write) -> Result<Outcome> {
     };
     crate::print_line(out, &text)?;
     Ok(if satisfied { Outcome::Yes } else { Outcome::No })
+}
+
+/// The artifact's name in messages: the first input.
+fn artifact_name(inputs: &[String]) -> &str {
+    inputs.first().map_or("the artifact", String::as_str)
 }

@@ -44,6 +44,7 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         ),
     ];
     let dir = Path::new(&args.out);
+    refuse_existing(dir, args.force)?;
     let _lock = crate::input::lock_dir(dir)?;
     print_line(
         out,
@@ -138,4 +139,25 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         ),
     )?;
     Ok(Outcome::Yes)
+}
+
+/// A demo into a directory that already holds something would replace its runs and plots:
+/// refused unless `--force` (as `tlc train` refuses an existing run).
+fn refuse_existing(dir: &Path, force: bool) -> Result<()> {
+    let mut entries = match std::fs::read_dir(dir) {
+        Ok(entries) => entries,
+        // missing (created later), or not a directory (refused later, by name)
+        Err(_) => return Ok(()),
+    };
+    if force || entries.next().is_none() {
+        return Ok(());
+    }
+    Err(Error::new(
+        ErrorKind::Usage,
+        format!(
+            "`{}` already exists and is not empty: the demo would replace its runs and plots",
+            dir.display()
+        ),
+    )
+    .with_help("choose another --out, remove the directory, or pass --force to replace it"))
 }

@@ -4,9 +4,8 @@
 use std::io::Write;
 
 use tlc::artifact::Artifact;
-use tlc::automaton::{flatten, omega_difference, shortest_difference, Alphabet, Dfa};
+use tlc::automaton::{omega_difference, shortest_difference, Alphabet, Dfa};
 use tlc::hoa::{is_hoa, parse_hoa, resolve, to_dfa, Reading};
-use tlc::logic::Atom;
 use tlc::{Error, ErrorKind, Result};
 
 use crate::args::{EquivArgs, SyntaxArg, SyntaxArgs};
@@ -20,6 +19,8 @@ struct Language {
     label: String,
     /// Read as a Büchi automaton: compare over infinite words.
     omega: bool,
+    /// Read from a HOA file (the only input `--reading` applies to).
+    hoa: bool,
 }
 
 /// One operand of `tlc equiv`, in any of the three styles:
@@ -71,6 +72,7 @@ fn load(operand: &str, args: &EquivArgs) -> Result<Language> {
             names: aut.aps.clone(),
             label: format!("{path}#{index}"),
             omega,
+            hoa: true,
         });
     }
     if tlc::lomap::is_lomap(source.text()) {
@@ -86,6 +88,7 @@ fn load(operand: &str, args: &EquivArgs) -> Result<Language> {
             names,
             label: path.to_string(),
             omega: false,
+            hoa: false,
         });
     }
     let art = if is_artifact(&source) {
@@ -108,35 +111,41 @@ fn task_language(
     let t = art.select_task(task)?;
     let task = &art.tasks[t.index()];
     let label = format!("{path}#{}", task.name);
-    if task.automaton.atoms.iter().any(|a| matches!(a, Atom::Task(_))) {
+    if let Some(flat) = art.flat_task(t, max_states)? {
         // a hierarchy reads its children's acceptance, not free inputs: compare its flat
         // equivalent over predicates
-        let automata: Vec<_> = art.tasks.iter().map(|t| t.automaton.clone()).collect();
-        let flat = flatten(&automata, t.index(), max_states)?;
-        let names = flat
-            .atoms
-            .iter()
-            .map(|a| match a {
-                Atom::Pred(p) => art.preds[p.index()]
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("({})", art.pred_texts[p.index()])),
-                Atom::Task(_) => unreachable!("a flat composition reads predicates"),
-            })
-            .collect();
-        return Ok(Language { dfa: flat.automaton.dfa().clone(), names, label, omega: false });
+        return Ok(Language {
+            dfa: flat.automaton.automaton.dfa().clone(),
+            names: flat.atom_names,
+            label,
+            omega: false,
+            hoa: false,
+        });
     }
     Ok(Language {
         dfa: task.automaton.automaton.dfa().clone(),
         names: task.atom_names.clone(),
         label,
         omega: false,
+        hoa: false,
     })
 }
 
 pub fn run(args: &EquivArgs, out: &mut impl Write) -> Result<Outcome> {
     let a = load(&args.a, args)?;
     let b = load(&args.b, args)?;
+    if !a.hoa && !b.hoa && !matches!(args.reading, crate::args::ReadingArg::Auto) {
+        return Err(Error::new(
+            ErrorKind::Usage,
+            format!(
+                "--reading applies to HOA automata, and neither `{}` nor `{}` is one",
+                args.a, args.b
+            ),
+        )
+        .with_help(
+            "formulas, specs, artifacts and Lomap files are read over finite words: drop --reading",
+        ));
+    }
     if a.omega || b.omega {
         return omega(&a, &b, out);
     }
