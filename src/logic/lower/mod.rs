@@ -1,5 +1,9 @@
 //! Lowering: [`SpecAst`] / [`FormulaAst`] to [`Spec`]. See the module documentation of
 //! [`crate::logic`].
+//!
+//! This module holds the entry points and the lowering of declarations and formulas; [`arith`]
+//! lowers constants and expressions, [`checks`] holds the whole-formula checks and the helpers
+//! of messages.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -13,6 +17,12 @@ use crate::syntax::{
     BinaryOp, CmpOp, Comparison, DeclKind, ExprAst, ExprKind, FormulaAst, FormulaKind, Ident,
     NaryOp, SpecAst, UnaryOp,
 };
+
+mod arith;
+mod checks;
+
+pub use checks::spot_juxtaposition;
+use checks::*;
 
 /// `--set NAME=VALUE` values that replace constants of a spec.
 pub type Overrides = [(String, f64)];
@@ -233,6 +243,8 @@ struct Lowerer<'a> {
     preds: Vec<Predicate>,
     const_values: Vec<ConstState>,
     free_props: HashMap<String, PredId>,
+    /// The inline (unnamed) predicates by [`pred_hash`].
+    inline: HashMap<u64, Vec<usize>>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -245,6 +257,7 @@ impl<'a> Lowerer<'a> {
             preds: Vec::new(),
             const_values: Vec::new(),
             free_props: HashMap::new(),
+            inline: HashMap::new(),
         }
     }
 
@@ -278,167 +291,6 @@ impl<'a> Lowerer<'a> {
             Some(best) => err.with_help(format!("did you mean `{best}`?")),
             None => err.with_help(format!("declare it first, as {what}")),
         }
-    }
-
-    fn const_value(
-        &mut self,
-        i: usize,
-        decls: &[(&Ident, &ExprAst)],
-        stack: &mut Vec<usize>,
-    ) -> Result<f64> {
-        match self.const_values[i] {
-            ConstState::Done(v) => return Ok(v),
-            ConstState::InProgress => {
-                let start = stack.iter().position(|&j| j == i).unwrap_or(0);
-                let mut path: Vec<&str> =
-                    stack[start..].iter().map(|&j| decls[j].0.name.as_str()).collect();
-                path.push(&decls[i].0.name);
-                return Err(Error::at(
-                    ErrorKind::Cycle,
-                    format!("constants depend on themselves: {}", path.join(" -> ")),
-                    self.source,
-                    decls[i].0.span,
-                    "this constant is part of the cycle",
-                )
-                .with_help("give one of them a value that does not use the others"));
-            }
-            ConstState::Pending => {}
-        }
-        self.const_values[i] = ConstState::InProgress;
-        stack.push(i);
-        let value = self.const_expr(decls[i].1, decls, stack)?;
-        stack.pop();
-        if !value.is_finite() {
-            return Err(Error::at(
-                ErrorKind::NotFinite,
-                format!("const `{}` is not a finite number ({value})", decls[i].0.name),
-                self.source,
-                decls[i].1.span,
-                "evaluates to a value that is not finite",
-            )
-            .with_help("check for a division by zero or the square root of a negative number"));
-        }
-        self.const_values[i] = ConstState::Done(value);
-        Ok(value)
-    }
-
-    fn const_expr(
-        &mut self,
-        e: &ExprAst,
-        decls: &[(&Ident, &ExprAst)],
-        stack: &mut Vec<usize>,
-    ) -> Result<f64> {
-        Ok(match &e.kind {
-            ExprKind::Num(v) => *v,
-            ExprKind::Name(name) => match self.names.get(&name.name).copied() {
-                Some(Entry { sort: Sort::Const, index, .. }) => {
-                    self.const_value(index, decls, stack)?
-                }
-                Some(entry) => {
-                    return Err(Error::at(
-                        ErrorKind::WrongSort,
-                        format!("a const cannot use the {} `{}`", entry.sort.noun(), name.name),
-                        self.source,
-                        name.span,
-                        format!("a {}", entry.sort.noun()),
-                    )
-                    .with_note(entry.span, "declared here")
-                    .with_help("a const's value is computed from numbers and other constants"))
-                }
-                None => return Err(self.unknown(name, &[Sort::Const], "`const NAME = VALUE;`")),
-            },
-            ExprKind::Neg(a) => -self.const_expr(a, decls, stack)?,
-            ExprKind::Binary(op, a, b) => {
-                let a = self.const_expr(a, decls, stack)?;
-                super::expr::arith(*op, a, self.const_expr(b, decls, stack)?)
-            }
-            ExprKind::Call(f, args) => {
-                let mut values = Vec::new();
-                for a in args {
-                    values.push(self.const_expr(a, decls, stack)?);
-                }
-                Func::from_name(&f.name)
-                    .expect("the parser checks function names")
-                    .apply(values.into_iter())
-            }
-        })
-    }
-
-    fn var_id(&mut self, name: &Ident) -> VarId {
-        if let Some(i) = self.vars.iter().position(|v| v.name == name.name) {
-            return VarId(i as u32);
-        }
-        self.vars.push(Var { name: name.name.clone(), span: name.span });
-        VarId(self.vars.len() as u32 - 1)
-    }
-
-    fn expr(&mut self, e: &ExprAst) -> Result<Expr> {
-        Ok(match &e.kind {
-            ExprKind::Num(v) => Expr::Num(*v),
-            ExprKind::Name(name) if self.free => Expr::Var(self.var_id(name)),
-            ExprKind::Name(name) => match self.names.get(&name.name).copied() {
-                Some(Entry { sort: Sort::Var, index, .. }) => Expr::Var(VarId(index as u32)),
-                Some(Entry { sort: Sort::Const, index, .. }) => match self.const_values[index] {
-                    ConstState::Done(v) => Expr::Num(v),
-                    _ => unreachable!("constants are evaluated before predicates"),
-                },
-                Some(entry) => return Err(Error::at(
-                    ErrorKind::WrongSort,
-                    format!("`{}` is a {}, not a number", name.name, entry.sort.noun()),
-                    self.source,
-                    name.span,
-                    "used in arithmetic",
-                )
-                .with_note(entry.span, "declared here")
-                .with_help(
-                    "arithmetic reads vars and constants; combine predicates in a task's formula",
-                )),
-                None => {
-                    return Err(self.unknown(
-                        name,
-                        &[Sort::Var, Sort::Const],
-                        "`var NAME;` or `const NAME = VALUE;`",
-                    ))
-                }
-            },
-            ExprKind::Neg(a) => Expr::negated(self.expr(a)?),
-            ExprKind::Binary(op, a, b) => {
-                let a = self.expr(a)?;
-                Expr::binary(*op, a, self.expr(b)?)
-            }
-            ExprKind::Call(f, args) => {
-                let args = args.iter().map(|a| self.expr(a)).collect::<Result<Vec<_>>>()?;
-                Expr::call(
-                    Func::from_name(&f.name).expect("the parser checks function names"),
-                    args,
-                )
-            }
-        })
-    }
-
-    fn comparison(&mut self, c: &Comparison) -> Result<Predicate> {
-        let pred =
-            Predicate { name: None, lhs: self.expr(&c.lhs)?, op: c.op, rhs: self.expr(&c.rhs)? };
-        if pred.lhs.has_non_finite() || pred.rhs.has_non_finite() {
-            return Err(Error::at(
-                ErrorKind::NotFinite,
-                "a comparison holds a value that is not a finite number",
-                self.source,
-                c.span,
-                "a constant part of this evaluates to infinity or NaN",
-            )
-            .with_help("check for a division by zero or the square root of a negative number"));
-        }
-        Ok(pred)
-    }
-
-    fn inline_pred(&mut self, c: &Comparison) -> Result<PredId> {
-        let pred = self.comparison(c)?;
-        if let Some(i) = self.preds.iter().position(|p| p.name.is_none() && *p == pred) {
-            return Ok(PredId(i as u32));
-        }
-        self.preds.push(pred);
-        Ok(PredId(self.preds.len() as u32 - 1))
     }
 
     fn atom(&mut self, name: &Ident) -> Result<Atom> {
@@ -516,6 +368,7 @@ impl<'a> Lowerer<'a> {
         negation: Option<Negation>,
         uses: &mut Vec<(Atom, Span)>,
     ) -> Result<Formula> {
+        crate::automaton::poll();
         let negated = negation.is_some();
         Ok(match &f.kind {
             FormulaKind::Const(b) => Formula::constant(*b != negated),
@@ -629,166 +482,5 @@ impl<'a> Lowerer<'a> {
                  `{name}` becomes {dual}, which no finite prefix can witness"
             ))
         }
-    }
-}
-
-/// How Spot would read `name` if it starts with operator capitals glued to an atom: `Fc` is
-/// `F c`, `XFa` is `X F a`, `GFa` is `G F a` (Spot's lexer lets a name start with `F`, `G` or
-/// `X` only before a digit; `U`, `W`, `R`, `M` start names). `None` for other names.
-pub fn spot_juxtaposition(name: &str) -> Option<String> {
-    let run = name.find(|c: char| !"FXG".contains(c)).unwrap_or(name.len());
-    let rest = &name[run..];
-    if run == 0 || !rest.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-        return None;
-    }
-    let mut out: Vec<String> = name[..run].chars().map(|c| c.to_string()).collect();
-    out.push(rest.to_string());
-    Some(out.join(" "))
-}
-
-fn op_name_unary(op: UnaryOp) -> (&'static str, &'static str) {
-    match op {
-        UnaryOp::Eventually => ("F", "`G`"),
-        UnaryOp::Next => ("X", "a weak next"),
-        UnaryOp::Not | UnaryOp::Always => unreachable!("handled by the caller"),
-    }
-}
-
-fn op_name_binary(op: BinaryOp) -> (&'static str, &'static str) {
-    match op {
-        BinaryOp::Until => ("U", "a release"),
-        BinaryOp::Then => ("T", "its dual, an invariant"),
-        BinaryOp::Implies => unreachable!("handled by the caller"),
-    }
-}
-
-fn check_not_mixed(
-    source: &Arc<Source>,
-    task: &Ident,
-    uses: &[(Atom, Span)],
-    l: &Lowerer,
-) -> Result<()> {
-    let pred = uses.iter().find(|(a, _)| matches!(a, Atom::Pred(_)));
-    let child = uses.iter().find(|(a, _)| matches!(a, Atom::Task(_)));
-    let (Some(&(Atom::Pred(p), pred_span)), Some(&(_, task_span))) = (pred, child) else {
-        return Ok(());
-    };
-    let pred_text = &source.text()[pred_span.start..pred_span.end];
-    let (shown, suggestion) = match &l.preds[p.index()].name {
-        Some(name) => (name.clone(), format!("task {name}_task = F {name};")),
-        None => (pred_text.to_string(), format!("task reached = F ({pred_text});")),
-    };
-    Err(Error::at(
-        ErrorKind::MixedTask,
-        format!("task `{}` mixes predicates and tasks", task.name),
-        source,
-        pred_span,
-        "a predicate",
-    )
-    .with_note(task_span, "a task")
-    .with_help(format!(
-        "a hierarchical task's atoms are all tasks, and a task atom holds at step t when that \
-         task is satisfied by s_0 … s_t (for good, once it is): no task means `{shown}` holds \
-         now. `{suggestion}` means `{shown}` has held at some step so far; using it here keeps \
-         the meaning only where `{shown}` is positive with nothing else due at the same step \
-         (as in `F {shown}` or `F ({shown} & F child)`) and changes it elsewhere (in \
-         `F (child & {shown})` it would no longer have to hold when `child` is done). \
-         Otherwise write this task flat, over predicates only"
-    )))
-}
-
-fn check_task_cycles(
-    source: &Arc<Source>,
-    tasks: &[Task],
-    uses: &[Vec<(Atom, Span)>],
-) -> Result<()> {
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    fn visit(
-        t: usize,
-        tasks: &[Task],
-        uses: &[Vec<(Atom, Span)>],
-        marks: &mut [Mark],
-        stack: &mut Vec<usize>,
-        source: &Arc<Source>,
-    ) -> Result<()> {
-        marks[t] = Mark::Open;
-        stack.push(t);
-        for &(atom, span) in &uses[t] {
-            let Atom::Task(c) = atom else { continue };
-            let c = c.index();
-            match marks[c] {
-                Mark::Done => {}
-                Mark::New => visit(c, tasks, uses, marks, stack, source)?,
-                Mark::Open => {
-                    let start =
-                        stack.iter().position(|&s| s == c).expect("open tasks are on the stack");
-                    let mut path: Vec<&str> =
-                        stack[start..].iter().map(|&s| tasks[s].name.as_str()).collect();
-                    path.push(&tasks[c].name);
-                    return Err(Error::at(
-                        ErrorKind::Cycle,
-                        format!("tasks depend on themselves: {}", path.join(" -> ")),
-                        source,
-                        span,
-                        "this use closes the cycle",
-                    )
-                    .with_note(tasks[c].span, "declared here")
-                    .with_help("a task cannot use itself, directly or through other tasks"));
-                }
-            }
-        }
-        stack.pop();
-        marks[t] = Mark::Done;
-        Ok(())
-    }
-    let mut marks = vec![Mark::New; tasks.len()];
-    for t in 0..tasks.len() {
-        if marks[t] == Mark::New {
-            visit(t, tasks, uses, &mut marks, &mut Vec::new(), source)?;
-        }
-    }
-    Ok(())
-}
-
-/// The candidate closest to `name` by edit distance, if it is close enough to be a typo.
-fn closest<'c>(name: &str, candidates: impl Iterator<Item = &'c str>) -> Option<&'c str> {
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|&(d, _)| d <= limit)
-        .min()
-        .map(|(_, c)| c)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diag = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let next = (diag + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
-            diag = row[j + 1];
-            row[j + 1] = next;
-        }
-    }
-    row[b.len()]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn edit_distances() {
-        assert_eq!(edit_distance("phi1", "phi2"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(closest("Aa", ["A", "B", "phi1"].into_iter()), Some("A"));
-        assert_eq!(closest("zzz", ["A", "B"].into_iter()), None);
     }
 }

@@ -5,6 +5,9 @@
 //! that opened a formula, a declaration keyword) fails with `nom::Err::Failure`; the only
 //! backtracking is at a formula primary, where `(x + 1 < 3)` and `(a & b)` share a prefix and an
 //! inline comparison is tried first (when a comparison operator follows at all).
+//!
+//! This module holds the entry points, the token plumbing (errors, nesting), the declarations
+//! and the spec; [`formula`] holds the formula grammar, [`expr`] the expression grammar.
 
 use std::cell::Cell;
 use std::sync::Arc;
@@ -15,6 +18,9 @@ use super::ast::*;
 use super::lex::{is_valid_number, skip_trivia, token, Sym, Tok};
 use crate::error::{Error, ErrorKind, Result};
 use crate::span::{Source, Span};
+
+mod expr;
+mod formula;
 
 /// How deep parentheses, unary operators, right-associative chains and arithmetic may nest.
 /// Deeper input gets [`ErrorKind::TooDeep`], never a stack overflow.
@@ -203,6 +209,8 @@ impl<'a> Parser<'a> {
     }
 
     fn read_token(&self, i: In<'a>) -> Result<Next<'a>, nom::Err<PErr>> {
+        // `--timeout` bounds the reading of a huge input too (automaton::limits)
+        crate::automaton::poll();
         let i = skip_trivia(i).map_err(|rel| {
             let at = self.off(i) + rel;
             self.fatal(
@@ -238,7 +246,9 @@ impl<'a> Parser<'a> {
                     span,
                     "no token starts with this character",
                 );
-                Err(self.fatal(if c.is_ascii() {
+                Err(self.fatal(if c == '^' {
+                    e.with_help("powers are not in the language (yet): write `x * x` for x squared, or `sqrt(...)` and `norm(...)` for distances")
+                } else if c.is_ascii() {
                     e
                 } else {
                     e.with_help("names are ASCII; operators have ASCII, word and a few Unicode spellings (grammar/tl.ebnf): retype the character")
@@ -381,321 +391,6 @@ impl<'a> Parser<'a> {
             _ => Err(self.expected(i, format!("a name for the {sort}"))),
         }
     }
-
-    /// `comparison := expr CMP expr` with `CMP := "<" | "<=" | ">" | ">="`
-    fn comparison(&self, i: In<'a>) -> PResult<'a, Comparison> {
-        let (i, lhs) = self.sum(i, false)?;
-        let (tok, _, rest) = self.peek(i)?;
-        let Some(op) = cmp_op(tok) else {
-            return Err(self.expected(i, "a comparison operator (`<`, `<=`, `>`, `>=`)"));
-        };
-        let (i, rhs) = self.sum(rest, false)?;
-        let span = lhs.span.to(rhs.span);
-        Ok((i, Comparison { lhs, op, rhs, span }))
-    }
-
-    /// A formula that runs to the end of `i`.
-    fn whole_formula(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (rest, f) = self.formula(i)?;
-        match self.peek(rest)?.0 {
-            Tok::Eof => Ok((rest, f)),
-            _ => Err(self.expected(rest, "an operator or the end of the formula")),
-        }
-    }
-
-    /// `formula := implication`
-    fn formula(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        self.implication(i)
-    }
-
-    /// `implication := disjunction [ IMPLIES implication ]` (right-associative)
-    fn implication(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (i, lhs) = self.disjunction(i)?;
-        let (tok, op_span, rest) = self.peek(i)?;
-        if tok != Tok::Sym(Sym::Implies) {
-            return Ok((i, lhs));
-        }
-        let (i, rhs) = self.nested(rest, |r| self.implication(r))?;
-        Ok((i, binary(BinaryOp::Implies, op_span, lhs, rhs)))
-    }
-
-    /// `disjunction := conjunction { OR conjunction }`
-    fn disjunction(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        self.chain(i, Sym::Or, NaryOp::Or, Self::conjunction)
-    }
-
-    /// `conjunction := temporal { AND temporal }`
-    fn conjunction(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        self.chain(i, Sym::And, NaryOp::And, Self::temporal)
-    }
-
-    fn chain(
-        &self,
-        i: In<'a>,
-        sym: Sym,
-        op: NaryOp,
-        operand: fn(&Self, In<'a>) -> PResult<'a, FormulaAst>,
-    ) -> PResult<'a, FormulaAst> {
-        let (mut i, first) = operand(self, i)?;
-        let mut operands = vec![first];
-        loop {
-            let (tok, _, rest) = self.peek(i)?;
-            if tok != Tok::Sym(sym) {
-                break;
-            }
-            let (rest, next) = operand(self, rest)?;
-            operands.push(next);
-            i = rest;
-        }
-        if operands.len() == 1 {
-            return Ok((i, operands.pop().expect("one operand")));
-        }
-        let span = operands[0].span.to(operands[operands.len() - 1].span);
-        Ok((i, FormulaAst { kind: FormulaKind::Nary { op, operands }, span }))
-    }
-
-    /// `temporal := unary [ (UNTIL | THEN) temporal ]` (right-associative)
-    fn temporal(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (i, lhs) = self.unary(i)?;
-        let (tok, op_span, rest) = self.peek(i)?;
-        let op = match tok {
-            Tok::Sym(Sym::Until) => BinaryOp::Until,
-            Tok::Sym(Sym::Then) => BinaryOp::Then,
-            _ => return Ok((i, lhs)),
-        };
-        let (i, rhs) = self.nested(rest, |r| self.temporal(r))?;
-        Ok((i, binary(op, op_span, lhs, rhs)))
-    }
-
-    /// `unary := (NOT | EVENTUALLY | NEXT | ALWAYS) unary | primary`
-    fn unary(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (tok, op_span, rest) = self.peek(i)?;
-        let op = match tok {
-            Tok::Sym(Sym::Not) => UnaryOp::Not,
-            Tok::Sym(Sym::Eventually) => UnaryOp::Eventually,
-            Tok::Sym(Sym::Next) => UnaryOp::Next,
-            Tok::Sym(Sym::Always) => UnaryOp::Always,
-            _ => return self.primary(i),
-        };
-        let (i, arg) = self.nested(rest, |r| self.unary(r))?;
-        let span = op_span.to(arg.span);
-        Ok((i, FormulaAst { kind: FormulaKind::Unary { op, op_span, arg: Box::new(arg) }, span }))
-    }
-
-    /// `primary := TRUE | FALSE | comparison | IDENT | "(" formula ")"`
-    ///
-    /// A comparison is tried first; if what follows is no comparison, the primary is read again
-    /// as a name or a parenthesised formula.
-    fn primary(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (tok, span, rest) = self.peek(i)?;
-        match tok {
-            Tok::Sym(Sym::True) => {
-                return Ok((rest, FormulaAst { kind: FormulaKind::Const(true), span }))
-            }
-            Tok::Sym(Sym::False) => {
-                return Ok((rest, FormulaAst { kind: FormulaKind::Const(false), span }))
-            }
-            Tok::Ident(_) | Tok::Number(_) | Tok::Sym(Sym::LParen | Sym::Minus) => {}
-            _ => return Err(self.expected(i, "a formula")),
-        }
-        if self.may_compare(i) {
-            match self.inline_comparison(i) {
-                Err(nom::Err::Error(_)) => {}
-                other => return other,
-            }
-        }
-        match tok {
-            Tok::Ident(name) => {
-                let ident = Ident { name: name.to_string(), span };
-                Ok((rest, FormulaAst { kind: FormulaKind::Atom(ident), span }))
-            }
-            Tok::Sym(Sym::LParen) => {
-                let (i, inner) = self.nested(rest, |r| self.formula(r))?;
-                let (i, close) = self.close_paren(i, span, false)?;
-                Ok((i, FormulaAst { span: span.to(close), ..inner }))
-            }
-            _ => Err(self.expected(i, "a formula")),
-        }
-    }
-
-    /// An inline comparison in a formula. Fails softly (for backtracking) when the input is not
-    /// an arithmetic expression, or is a bare name not followed by a comparison operator.
-    fn inline_comparison(&self, i: In<'a>) -> PResult<'a, FormulaAst> {
-        let (after_lhs, lhs) = self.sum(i, true)?;
-        let (tok, _, rest) = self.peek(after_lhs)?;
-        match cmp_op(tok) {
-            Some(op) => {
-                let (i, rhs) = self.sum(rest, false)?;
-                let span = lhs.span.to(rhs.span);
-                let cmp = Comparison { lhs, op, rhs, span };
-                Ok((i, FormulaAst { kind: FormulaKind::Compare(cmp), span }))
-            }
-            None if matches!(lhs.kind, ExprKind::Name(_)) => Err(self.soft(i)),
-            None => Err(self.expected(after_lhs, "a comparison operator (`<`, `<=`, `>`, `>=`)")),
-        }
-    }
-
-    /// Expects the `)` that closes the `(` at `open`.
-    fn close_paren(&self, i: In<'a>, open: Span, soft: bool) -> PResult<'a, Span> {
-        let (tok, span, rest) = self.peek(i)?;
-        if tok == Tok::Sym(Sym::RParen) {
-            return Ok((rest, span));
-        }
-        if soft {
-            return Err(self.soft(i));
-        }
-        Err(self.fatal(
-            Error::at(
-                ErrorKind::Unclosed,
-                format!("unclosed parenthesis: expected `)`, found {}", tok.describe()),
-                self.source,
-                span,
-                "expected `)`",
-            )
-            .with_note(open, "this parenthesis is never closed"),
-        ))
-    }
-
-    /// `expr := term { ("+" | "-") term }`
-    ///
-    /// With `soft`, input that is not an expression fails softly (see [`Self::primary`]).
-    fn sum(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
-        self.arith_chain(
-            i,
-            soft,
-            &[(Sym::Plus, ArithOp::Add), (Sym::Minus, ArithOp::Sub)],
-            Self::product,
-        )
-    }
-
-    /// `term := factor { ("*" | "/") factor }`
-    fn product(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
-        self.arith_chain(
-            i,
-            soft,
-            &[(Sym::Star, ArithOp::Mul), (Sym::Slash, ArithOp::Div)],
-            Self::factor,
-        )
-    }
-
-    fn arith_chain(
-        &self,
-        i: In<'a>,
-        soft: bool,
-        ops: &[(Sym, ArithOp)],
-        operand: fn(&Self, In<'a>, bool) -> PResult<'a, ExprAst>,
-    ) -> PResult<'a, ExprAst> {
-        let (mut i, mut acc) = operand(self, i, soft)?;
-        let mut length = 0;
-        loop {
-            let (tok, op_span, rest) = self.peek(i)?;
-            let Some(&(_, op)) = ops.iter().find(|(s, _)| tok == Tok::Sym(*s)) else {
-                return Ok((i, acc));
-            };
-            length += 1;
-            if self.depth.get() + length >= NEST_LIMIT {
-                return Err(self.fatal(too_deep(self.source, op_span)));
-            }
-            let (rest, rhs) = operand(self, rest, false)?;
-            let span = acc.span.to(rhs.span);
-            acc = ExprAst { kind: ExprKind::Binary(op, Box::new(acc), Box::new(rhs)), span };
-            i = rest;
-        }
-    }
-
-    /// `factor := "-" factor | atom`
-    fn factor(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
-        let (tok, span, rest) = self.peek(i)?;
-        if tok != Tok::Sym(Sym::Minus) {
-            return self.arith_atom(i, soft);
-        }
-        let (i, arg) = self.nested(rest, |r| self.factor(r, soft))?;
-        let span = span.to(arg.span);
-        Ok((i, ExprAst { kind: ExprKind::Neg(Box::new(arg)), span }))
-    }
-
-    /// `atom := NUMBER | IDENT "(" expr { "," expr } ")" | IDENT | "(" expr ")"`
-    fn arith_atom(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
-        let (tok, span, rest) = self.peek(i)?;
-        match tok {
-            Tok::Number(s) => {
-                let value: f64 = s.parse().expect("validated number lexeme");
-                if !value.is_finite() {
-                    return Err(self.fatal(Error::at(
-                        ErrorKind::MalformedNumber,
-                        format!("number `{s}` is out of range"),
-                        self.source,
-                        span,
-                        "too large for a 64-bit float",
-                    )));
-                }
-                Ok((rest, ExprAst { kind: ExprKind::Num(value), span }))
-            }
-            Tok::Ident(name) => {
-                let ident = Ident { name: name.to_string(), span };
-                let (next, open, after) = self.peek(rest)?;
-                if next != Tok::Sym(Sym::LParen) {
-                    return Ok((rest, ExprAst { kind: ExprKind::Name(ident), span }));
-                }
-                self.call(ident, open, after)
-            }
-            Tok::Sym(Sym::LParen) => {
-                let (i, inner) = self.nested(rest, |r| self.sum(r, soft))?;
-                let (i, close) = self.close_paren(i, span, soft)?;
-                Ok((i, ExprAst { span: span.to(close), ..inner }))
-            }
-            _ if soft => Err(self.soft(i)),
-            _ => Err(self.expected(i, "an arithmetic expression")),
-        }
-    }
-
-    /// The arguments of a call `name(` ... `)`; `i` is just after the `(`.
-    fn call(&self, name: Ident, open: Span, i: In<'a>) -> PResult<'a, ExprAst> {
-        let Some(&(_, min_args, max_args)) = FUNCTIONS.iter().find(|(f, _, _)| *f == name.name)
-        else {
-            let names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
-            return Err(self.fatal(
-                Error::at(
-                    ErrorKind::UnknownName,
-                    format!("unknown function `{}`", name.name),
-                    self.source,
-                    name.span,
-                    "not a function",
-                )
-                .with_help(format!("the functions are {}", names.join(", "))),
-            ));
-        };
-        self.nested(i, |mut i| {
-            let mut args = Vec::new();
-            loop {
-                let (rest, arg) = self.sum(i, false)?;
-                args.push(arg);
-                let (tok, _, after) = self.peek(rest)?;
-                match tok {
-                    Tok::Sym(Sym::Comma) => i = after,
-                    _ => {
-                        let (rest, close) = self.close_paren(rest, open, false)?;
-                        if args.len() < min_args || args.len() > max_args {
-                            let takes = if max_args == 1 {
-                                "one argument".to_string()
-                            } else {
-                                format!("at least {min_args} argument")
-                            };
-                            return Err(self.fatal(Error::at(
-                                ErrorKind::UnexpectedToken,
-                                format!("`{}` takes {takes}, not {}", name.name, args.len()),
-                                self.source,
-                                name.span.to(close),
-                                "wrong number of arguments",
-                            )));
-                        }
-                        let span = name.span.to(close);
-                        return Ok((rest, ExprAst { kind: ExprKind::Call(name, args), span }));
-                    }
-                }
-            }
-        })
-    }
 }
 
 fn binary(op: BinaryOp, op_span: Span, lhs: FormulaAst, rhs: FormulaAst) -> FormulaAst {
@@ -718,54 +413,4 @@ fn too_deep(source: &Arc<Source>, span: Span) -> Error {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every input parses the same with the shortcut of [`Parser::may_compare`] as without:
-    /// every sequence of up to five tokens from a small alphabet and of up to six from a
-    /// smaller one, and the fixture specs.
-    #[test]
-    fn the_comparison_shortcut_changes_no_parse() {
-        let mut all = Vec::new();
-        for (alphabet, longest) in [
-            (&["a", "x", "1", "(", ")", "&", "F", "<", "+", "-"][..], 5),
-            (&["a", "1", "(", ")", "|", "<"][..], 6),
-        ] {
-            let mut inputs: Vec<String> = vec![String::new()];
-            for _ in 0..longest {
-                inputs = inputs
-                    .iter()
-                    .flat_map(|s| alphabet.iter().map(move |t| format!("{s} {t}")))
-                    .collect();
-                all.extend(inputs.iter().cloned());
-            }
-        }
-        let mut parsed = 0;
-        for text in &all {
-            let src = Source::new("t", text.as_str());
-            let fast = Parser::new(&src, comparisons_end(text));
-            let full = Parser::new(&src, usize::MAX);
-            let (a, b) = (fast.whole_formula(text), full.whole_formula(text));
-            match (&a, &b) {
-                (Ok(a), Ok(b)) => {
-                    assert_eq!(a, b, "{text}");
-                    parsed += 1;
-                }
-                (Err(_), Err(_)) => {}
-                _ => panic!("{text}: {a:?} with the shortcut, {b:?} without"),
-            }
-        }
-        assert!(parsed > 300, "only {parsed} of the inputs parse");
-        for spec in [
-            include_str!("../../fixtures/specs/particle.tl"),
-            include_str!("../../fixtures/specs/grid.tl"),
-            include_str!("../../fixtures/specs/avoid_hierarchical.tl"),
-            "var x; pred p = x < 1; task t = ((x + 1) < 3 & (F (p))) | (x > 2);",
-        ] {
-            let src = Source::new("s.tl", spec);
-            let fast = Parser::new(&src, comparisons_end(spec));
-            let full = Parser::new(&src, usize::MAX);
-            assert_eq!(fast.spec(spec).unwrap(), full.spec(spec).unwrap());
-        }
-    }
-}
+mod tests;
