@@ -44,6 +44,7 @@ pub mod artifact;
 pub mod automaton;
 pub mod dot;
 pub mod eval;
+pub mod export;
 pub mod hoa;
 pub mod logic;
 pub mod lomap;

@@ -11,6 +11,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 use tlc::artifact::Artifact;
 use tlc::span::Source;
 
+use crate::compiler::bound;
 use crate::errors::{ok, usage};
 
 /// A compiled spec (an FSA artifact, `grammar/artifact-v1.md`): vars, predicates and every
@@ -77,15 +78,11 @@ impl PyArtifact {
         self.inner.to_json()
     }
 
-    /// HOA v1 (`tlc hoa`): the task, or the root and every task beneath it.
-    #[pyo3(signature = (task=None))]
-    fn to_hoa(&self, task: Option<&str>) -> PyResult<String> {
-        let mut text = String::new();
-        for t in self.below(task)? {
-            let c = &self.inner.tasks[t];
-            text.push_str(&tlc::hoa::to_hoa(&c.title(), &c.automaton.automaton, &c.atom_names));
-        }
-        Ok(text)
+    /// HOA v1 (`tlc hoa`): the task, or the root (a hierarchical root as its flat
+    /// composition, with a comment that says so; a flat root with every task beneath it).
+    #[pyo3(signature = (task=None, *, max_states=None))]
+    fn to_hoa(&self, task: Option<&str>, max_states: Option<usize>) -> PyResult<String> {
+        ok(tlc::export::hoa(&self.inner, task, bound(max_states)))
     }
 
     /// Graphviz DOT (`tlc dot`): one cluster per task, accepting states doubled, the trap grey.
@@ -94,11 +91,16 @@ impl PyArtifact {
         Ok(tlc::dot::to_dot(&self.inner, &self.below(task)?))
     }
 
-    /// Lomap's FSA (`tlc lomap`), for the task or the root: the YAML document Lomap's
-    /// `Fsa.load_yaml` reads, or (`format="json"`) the same structure as JSON.
-    #[pyo3(signature = (task=None, format="yaml"))]
-    fn to_lomap(&self, task: Option<&str>, format: &str) -> PyResult<String> {
-        let t = &self.inner.tasks[self.task_index(task)?];
+    /// Lomap's FSA (`tlc lomap`), for the task or the root (a hierarchy as its flat
+    /// composition): the YAML document Lomap's `Fsa.load_yaml` reads, or (`format="json"`) the
+    /// same structure as JSON.
+    #[pyo3(signature = (task=None, format="yaml", *, max_states=None))]
+    fn to_lomap(
+        &self,
+        task: Option<&str>,
+        format: &str,
+        max_states: Option<usize>,
+    ) -> PyResult<String> {
         let format = match format {
             "yaml" => tlc::lomap::LomapFormat::Yaml,
             "json" => tlc::lomap::LomapFormat::Json,
@@ -108,15 +110,14 @@ impl PyArtifact {
                 )))
             }
         };
-        let value = ok(tlc::lomap::to_lomap(&t.name, &t.automaton.automaton, &t.atom_names))?;
-        Ok(tlc::lomap::write(&value, format))
+        ok(tlc::export::lomap(&self.inner, task, format, bound(max_states)))
     }
 
-    /// The reward_machines text format (`tlc rm`), for the task or the root.
-    #[pyo3(signature = (task=None))]
-    fn to_reward_machine(&self, task: Option<&str>) -> PyResult<String> {
-        let t = &self.inner.tasks[self.task_index(task)?];
-        ok(tlc::reward_machine::to_reward_machine(&t.automaton.automaton, &t.atom_names))
+    /// The reward_machines text format (`tlc rm`), for the task or the root (a hierarchy as
+    /// its flat composition).
+    #[pyo3(signature = (task=None, *, max_states=None))]
+    fn to_reward_machine(&self, task: Option<&str>, max_states: Option<usize>) -> PyResult<String> {
+        ok(tlc::export::reward_machine(&self.inner, task, bound(max_states)))
     }
 
     /// Per task, as `tlc stats --json`: name, states, edges, states_total, edges_total.
