@@ -202,18 +202,30 @@ pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<()>
                     } else {
                         pts.iter().map(|p| (p.env_steps, p.success)).collect()
                     };
-                let series = chart
-                    .draw_series(LineSeries::new(line, color.stroke_width(2)))
-                    .map_err(text)?;
+                let twin = twin(curves, i);
+                let style = color.stroke_width(2);
+                let series = match twin {
+                    None => chart.draw_series(LineSeries::new(line, style)),
+                    Some(_) => chart.draw_series(DashedLineSeries::new(line, 10, 8, style)),
+                }
+                .map_err(text)?;
                 if font && panel == 0 {
-                    series.label(curve.label.as_str()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
+                    let label = match twin {
+                        None => curve.label.clone(),
+                        Some(t) => {
+                            format!("{}, dashed: the same curve as {}", curve.label, t.label)
+                        }
+                    };
+                    series
+                        .label(label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
                 }
             }
             if font && panel == 0 && !curves.is_empty() {
+                // a falling length curve leaves the lower left empty
                 chart
                     .configure_series_labels()
+                    .position(SeriesLabelPosition::LowerLeft)
                     .label_font((FONT, 15))
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
@@ -223,6 +235,12 @@ pub fn learning_curves(path: &Path, title: &str, curves: &[Curve]) -> Result<()>
         }
         Ok(())
     })
+}
+
+/// The earlier curve that curve `i` equals point for point, if any: drawn over it, `i` would
+/// hide it (the demo's flat and hierarchical runs can learn alike), so `i` is dashed and says so.
+fn twin(curves: &[Curve], i: usize) -> Option<&Curve> {
+    curves[..i].iter().find(|c| c.points == curves[i].points)
 }
 
 /// Draws the regions of a `size`×`size` grid into a panel and returns its chart.
@@ -520,5 +538,24 @@ mod tests {
         // arrowheads point the way of travel
         let Step::Move { head, .. } = &steps[0] else { unreachable!() };
         assert!(head[1].1 > head[0].1 && head[1].1 > head[2].1, "{head:?}");
+    }
+
+    /// Issue 26, row 11: in the demo the hierarchical curve lay exactly under the flat one.
+    #[test]
+    fn a_curve_equal_to_an_earlier_one_is_dashed_and_named() {
+        let point = |steps: f64, success: f64| CurvePoint {
+            env_steps: steps,
+            length_mean: 20.0,
+            length_std: 1.0,
+            success,
+        };
+        let curve = |label: &str, last: f64| Curve {
+            label: label.into(),
+            points: vec![point(10.0, 0.5), point(20.0, last)],
+        };
+        let curves = [curve("hierarchical", 1.0), curve("flat", 1.0), curve("other", 0.9)];
+        assert!(twin(&curves, 0).is_none());
+        assert_eq!(twin(&curves, 1).map(|c| c.label.as_str()), Some("hierarchical"));
+        assert!(twin(&curves, 2).is_none(), "one point differs: drawn as itself");
     }
 }
