@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::PyOSError;
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -21,18 +21,25 @@ use crate::artifact::PyArtifact;
 use crate::errors::{ok, py_err, usage};
 
 /// A spec given as text or as a path: (source name, text). A `str` that names an existing file
-/// and has no newline is a path, as is any `os.PathLike`.
+/// and has no newline is a path, as is any `os.PathLike`. Spec text has at least one `;`, so a
+/// `str` of one line without one that does not name a file is a missing path (an `OSError`).
 pub(crate) fn spec_source(spec: &Bound<'_, PyAny>, name: Option<&str>) -> PyResult<Arc<Source>> {
-    let path: Option<PathBuf> = if let Ok(text) = spec.extract::<String>() {
+    let path: PathBuf = if let Ok(text) = spec.extract::<String>() {
         let p = PathBuf::from(&text);
-        if text.contains('\n') || text.is_empty() || !p.is_file() {
+        let one_line = !text.contains('\n') && !text.trim().is_empty();
+        if one_line && !text.contains(';') && !p.is_file() {
+            return Err(PyFileNotFoundError::new_err(format!(
+                "no spec file `{text}` (from {}); spec text has at least one `;`",
+                std::env::current_dir().map(|d| d.display().to_string()).unwrap_or_default()
+            )));
+        }
+        if !one_line || !p.is_file() {
             return Ok(Source::new(name.unwrap_or("<spec>"), text));
         }
-        Some(p)
+        p
     } else {
-        Some(spec.extract::<PathBuf>()?)
+        spec.extract::<PathBuf>()?
     };
-    let path = path.expect("set above");
     let text = std::fs::read_to_string(&path)
         .map_err(|e| PyOSError::new_err(format!("cannot read `{}`: {e}", path.display())))?;
     Ok(Source::new(path.to_string_lossy(), text))
@@ -205,15 +212,8 @@ pub(crate) fn check(
             columns.len()
         )));
     }
-    if shape[0] == 0 {
-        return Err(py_err(tlc::Error::new(
-            ErrorKind::BadTrace,
-            "a trajectory has at least one step",
-        )));
-    }
-    let array = data.as_array();
-    let rows: Vec<Vec<f64>> = array.rows().into_iter().map(|r| r.to_vec()).collect();
-    let trace = Trace::new(columns, &rows);
+    let rows: Vec<Vec<f64>> = data.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
+    let trace = ok(Trace::from_rows(columns, &rows))?;
     let t = ok(artifact.select_task(task))?;
     let compiled = &artifact.tasks[t.index()];
     let Judgement { satisfied, robustness, accepted, accepted_at } =

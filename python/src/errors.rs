@@ -20,7 +20,7 @@ create_exception!(_tlc, UsageError, TlcError, "An argument that cannot be used."
 /// line prints it); `line` and `column` (from 1, or None), `location`, `kind`, `summary` and
 /// `help` are attributes.
 pub(crate) fn py_err(e: tlc::Error) -> PyErr {
-    let text = e.render().trim_end().to_string();
+    let text = in_python_terms(e.render().trim_end());
     let err = match e.kind() {
         ErrorKind::UnexpectedToken
         | ErrorKind::Unclosed
@@ -56,9 +56,17 @@ pub(crate) fn py_err(e: tlc::Error) -> PyErr {
         let _ = value.setattr("location", location);
         let _ = value.setattr("kind", format!("{:?}", e.kind()));
         let _ = value.setattr("summary", e.message());
-        let _ = value.setattr("help", e.help());
+        let _ = value.setattr("help", e.help().map(in_python_terms));
     });
     err
+}
+
+/// A message with the command line's options (`--max-states N`) spelled as this module's
+/// keyword arguments (`max_states=N`).
+fn in_python_terms(text: &str) -> String {
+    const OPTIONS: [(&str, &str); 2] =
+        [("--max-states N", "max_states=N"), ("--task NAME", "task=\"NAME\"")];
+    OPTIONS.iter().fold(text.to_string(), |t, (cli, py)| t.replace(cli, py))
 }
 
 pub(crate) fn ok<T>(r: TlcResult<T>) -> PyResult<T> {

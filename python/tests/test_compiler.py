@@ -196,6 +196,44 @@ def test_check_errors():
         tlc.check(art, np.zeros((3, 5)))
 
 
+def test_messages_speak_python(tmp_path, monkeypatch):
+    """Issue 26, rows 10 and 12: a missing path was parsed as spec text ("found fixtures"),
+    TooLargeError said `--max-states N`, NaN in a trace was a SpecError and inf was taken."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(FileNotFoundError, match=r"no spec file `fixtures/specs/grid.tl` \(from "):
+        tlc.compile("fixtures/specs/grid.tl")
+    assert tlc.compile("var x; task main = F (x > 1);").tasks == ["main"]  # one line with `;`: text
+    with pytest.raises(tlc.TooLargeError) as caught:
+        tlc.compile_formula(" & ".join(f"F p{i}" for i in range(8)), max_states=10)
+    assert "max_states=N" in str(caught.value) and "--max-states" not in str(caught.value)
+    assert "max_states=N" in caught.value.help
+    with pytest.raises(tlc.UsageError) as caught:
+        tlc.compile("var x; task a = F (x > 1); task b = F (x > 2);")
+    assert 'task="NAME"' in str(caught.value) and "--task" not in str(caught.value)
+    art = tlc.compile(tlc.GRID_SPEC)
+    with pytest.raises(tlc.TraceError, match=r"`x` is NaN at step 1"):
+        tlc.check(art, {"x": [1.0, np.nan], "y": [1.0, 1.0]})
+    with pytest.raises(tlc.TraceError, match=r"`y` is inf at step 0"):
+        tlc.check(art, {"x": [1.0, 1.0], "y": [np.inf, 1.0]})
+    with pytest.raises(tlc.TraceError, match=r"`x` is -inf at step 0"):
+        tlc.check(tlc.GRID_SPEC, np.array([[-np.inf, 1.0]]))
+
+
+def test_deep_artifacts_load_and_hostile_hoa_is_refused(tmp_path):
+    """Issue 26, rows 1 and 6: 26 nested `abs` wrote an artifact that `Artifact.load` could not
+    read (serde_json's recursion limit); `States: 2000000000` killed the interpreter."""
+    e = "x"
+    for _ in range(40):
+        e = f"abs({e} - 1)"
+    art = tlc.compile(f"var x; pred A = {e} < 3; task main = F A;")
+    art.save(tmp_path / "deep.json")
+    assert tlc.Artifact.load(tmp_path / "deep.json") == art
+    for states in ["2000000000", "30000000"]:
+        hostile = f"HOA: v1\nStates: {states}\nStart: 0\nAP: 0\nAcceptance: 0 t\n--BODY--\nState: 0\n[t] 1\nState: 1\n[t] 1\n--END--\n"
+        with pytest.raises((tlc.HoaError, tlc.TooLargeError), match="States"):
+            tlc.import_hoa(hostile)
+
+
 def test_hoa_import_and_equiv(in_root):
     art = tlc.compile("fixtures/specs/particle.tl", flat=True)
     for task in ["R1", "R2", "R3"]:

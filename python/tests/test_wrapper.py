@@ -312,6 +312,61 @@ def test_every_step_is_bounded_whatever_the_horizon(reward):
     assert rewards[1] == -(100 * 7 + 1), rewards
 
 
+class Drift(gymnasium.Env):
+    """x moves by the continuous action; obs (x, x)."""
+
+    def __init__(self) -> None:
+        self.observation_space = spaces.Box(-np.inf, np.inf, (2,), dtype=np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+        self.x = 0.0
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+        super().reset(seed=seed)
+        self.x = 0.0
+        return np.array([self.x, self.x]), {}
+
+    def step(self, action):
+        self.x += float(action[0])
+        return np.array([self.x, self.x]), 0.0, False, False, {}
+
+
+def _as_dict(obs):
+    return {"b": obs[1], "a": obs[0]}
+
+
+def _as_list(obs):
+    return [obs[0], obs[1]]
+
+
+def _without_b(obs):
+    return {"a": obs[0]}
+
+
+def test_variables_mistakes_are_named():
+    """Issue 26, rows 10 and 12: two vars at one index said "no observation `a`", a callable
+    returning a dict was a raw TypeError, a NaN action was taken silently."""
+    spec = "var a, b; task main = F (a > 2 & b > 2);"
+    with pytest.raises(tlc.UsageError, match="vars `a` and `b` both at index 0"):
+        tlc.gym.TemporalLogicWrapper(Drift(), spec, variables={"a": 0, "b": 0})
+    by_dict = tlc.gym.TemporalLogicWrapper(Drift(), spec, variables=_as_dict, reward="potential")
+    by_list = tlc.gym.TemporalLogicWrapper(Drift(), spec, variables=_as_list, reward="potential")
+    for env in (by_dict, by_list):
+        env.reset(seed=0)
+    steps = [(by_dict.step(np.array([0.5], np.float32)), by_list.step(np.array([0.5], np.float32))) for _ in range(6)]
+    for d, l in steps:
+        assert np.array_equal(d[0], l[0]) and d[1:4] == l[1:4]
+    assert steps[-1][0][2] and steps[-1][0][4]["success"], "x = 3 > 2: accepted"
+    missing = tlc.gym.TemporalLogicWrapper(Drift(), spec, variables=_without_b)
+    with pytest.raises(tlc.UsageError, match="a dict without `b`"):
+        missing.reset(seed=0)
+    env = tlc.gym.TemporalLogicWrapper(Drift(), spec, variables={"a": 0, "b": 1})
+    env.reset(seed=0)
+    for bad in [np.array([np.nan], np.float32), np.array([np.inf], np.float32)]:
+        with pytest.raises(tlc.UsageError, match="not finite"):
+            env.step(bad)
+    assert env.env.unwrapped.x == 0.0, "the inner env never saw the action"
+
+
 def test_an_env_stepped_before_reset_raises():
     """Issue 26, row 4: stepping before reset (or a copy mid-episode) reported success."""
     import copy

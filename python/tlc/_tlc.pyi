@@ -60,14 +60,17 @@ class Artifact:
         """Writes the JSON atomically (a temporary file beside ``path``, renamed)."""
     def to_json(self) -> str:
         """The JSON, byte for byte what ``tlc compile`` writes."""
-    def to_hoa(self, task: Optional[str] = None) -> str:
-        """HOA v1 of the task, or of the root and every task beneath it (``tlc hoa``)."""
+    def to_hoa(self, task: Optional[str] = None, *, max_states: Optional[int] = None) -> str:
+        """HOA v1 of the task, or of the root (``tlc hoa``); a hierarchy as its flat composition."""
     def to_dot(self, task: Optional[str] = None) -> str:
         """Graphviz DOT (``tlc dot``)."""
-    def to_lomap(self, task: Optional[str] = None, format: str = "yaml") -> str:
-        """Lomap's FSA (``tlc lomap``): the YAML document Lomap's loader reads, or ``format="json"``."""
-    def to_reward_machine(self, task: Optional[str] = None) -> str:
-        """The reward_machines text format (``tlc rm``)."""
+    def to_lomap(
+        self, task: Optional[str] = None, format: str = "yaml", *, max_states: Optional[int] = None
+    ) -> str:
+        """Lomap's FSA (``tlc lomap``): the YAML document Lomap's loader reads, or ``format="json"``;
+        a hierarchy as its flat composition."""
+    def to_reward_machine(self, task: Optional[str] = None, *, max_states: Optional[int] = None) -> str:
+        """The reward_machines text format (``tlc rm``); a hierarchy as its flat composition."""
     def stats(self) -> List[Dict[str, Any]]:
         """Per task: name, states, edges, states_total, edges_total (``tlc stats --json``)."""
     def is_hierarchical(self, task: Optional[str] = None) -> bool:

@@ -44,8 +44,8 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
     - a dict ``{var: index}`` (or a list naming each observation component, ``None`` for those
       the spec does not read): the vars are read from the observation itself, and the guidance
       gradient is with respect to every observation component;
-    - a callable ``observation -> values``, the values in the order of ``artifact.vars``: the
-      guidance gradient is then with respect to those values. It must pickle (a module-level
+    - a callable ``observation -> values``, the values in the order of ``artifact.vars`` (or a
+      dict ``{var: value}``): the guidance gradient is then with respect to those values. It must pickle (a module-level
       function, not a lambda) for the wrapper to pickle.
 
     Each step the automata read the new observation; the reward is SPEC 7's (``"paper"``:
@@ -126,11 +126,18 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
             n = space.shape[0]
             names = [f"obs[{i}]" for i in range(n)]
             if isinstance(variables, Mapping):
+                at: Dict[int, str] = {}
                 for var, index in variables.items():
                     if not 0 <= int(index) < n:
                         raise _tlc.UsageError(
                             f"error: var `{var}` at index {index}, outside the observation of {n}"
                         )
+                    if int(index) in at:
+                        raise _tlc.UsageError(
+                            f"error: vars `{at[int(index)]}` and `{var}` both at index {index}: "
+                            "one observation component names one var"
+                        )
+                    at[int(index)] = str(var)
                     names[int(index)] = str(var)
             else:
                 if len(variables) != n:
@@ -161,6 +168,10 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
                 {"observation": space, "automaton": spaces.Box(lo, hi, dtype=np.float64)}
             )
         self._cast = self._box and self._dtype not in (np.float32, np.float64)
+        action_space: Any = env.action_space
+        self._float_actions = isinstance(action_space, spaces.Box) and np.issubdtype(
+            action_space.dtype, np.floating
+        )
         self._fast = not self._callable and not self._cast
         self._monitor = self._new_monitor()
 
@@ -191,15 +202,29 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         if not self._callable:
             out = call(obs, info)
         elif self._box:
-            out = call(self.variables(obs), info, obs)  # type: ignore[operator]
+            out = call(self._values(obs), info, obs)
         else:
-            out = call(self.variables(obs), info)  # type: ignore[operator]
+            out = call(self._values(obs), info)
         new = out[0]
         if not self._box:
             new = {"observation": obs, "automaton": new[len(self._names):]}
         elif self._cast:
             new = new.astype(self._dtype)
         return (new,) + tuple(out[1:])
+
+    def _values(self, obs: Any) -> Any:
+        """The callable ``variables`` of ``obs``: the values in the order of the vars."""
+        values = self.variables(obs)  # type: ignore[operator]
+        if not isinstance(values, Mapping):
+            return values
+        missing = [v for v in self._names if v not in values]
+        if missing:
+            raise _tlc.UsageError(
+                f"error: variables(observation) returned a dict without "
+                f"{', '.join(f'`{v}`' for v in missing)}; it needs a value for each of "
+                f"{', '.join(f'`{v}`' for v in self._names)}"
+            )
+        return [values[v] for v in self._names]
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
         obs, info = self.env.reset(seed=seed, options=options)
@@ -209,6 +234,8 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         return new, info
 
     def step(self, action: Any):
+        if self._float_actions and not np.isfinite(action).all():
+            raise _tlc.UsageError(f"error: the action {action!r} is not finite")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
         info["env_reward"] = env_reward
         if self._fast:

@@ -28,6 +28,35 @@ impl Trace {
         Trace { columns, data, source: None }
     }
 
+    /// A trajectory from named columns and rows, refusing what [`Trace::from_csv`] refuses: no
+    /// rows, a row of the wrong length, or a value that is not finite (named by step and column).
+    pub fn from_rows(columns: Vec<String>, rows: &[Vec<f64>]) -> Result<Trace> {
+        if rows.is_empty() {
+            return Err(Error::new(ErrorKind::BadTrace, "a trajectory has at least one step"));
+        }
+        for (step, row) in rows.iter().enumerate() {
+            if row.len() != columns.len() {
+                return Err(Error::new(
+                    ErrorKind::BadTrace,
+                    format!("step {step} has {} values for {} columns", row.len(), columns.len()),
+                ));
+            }
+            if let Some(i) = row.iter().position(|v| !v.is_finite()) {
+                return Err(Error::new(
+                    ErrorKind::BadTrace,
+                    format!(
+                        "`{}` is {} at step {step}: expected a finite number",
+                        columns[i], row[i]
+                    ),
+                )
+                .with_help(
+                    "a value that is not finite has no robustness; end the trajectory before it",
+                ));
+            }
+        }
+        Ok(Trace::new(columns, rows))
+    }
+
     /// Reads CSV: a header row of column names, then one row of numbers per step (at least one).
     /// Blank lines are skipped. Errors point at the offending field.
     pub fn from_csv(source: &Arc<Source>) -> Result<Trace> {
