@@ -393,3 +393,37 @@ def test_an_env_stepped_before_reset_raises():
         vec.step(np.full((4, 2), np.nan))
     with pytest.raises(tlc.UsageError, match="num_envs"):
         tlc.gym.make_vec("tlc/Particle-v0", num_envs=-1)
+
+
+GYM_TASKS = [
+    # discrete actions
+    ("CartPole-v1", "var x, th; task main = (abs(th) < 0.2) U (x > 0.5);", {"x": 0, "th": 2}),
+    # continuous actions
+    ("MountainCarContinuous-v0", "var pos, vel; task main = F (pos > 0.45);", {"pos": 0, "vel": 1}),
+    # a TimeLimit of 200 (the horizon the wrapper reads), a trap
+    ("Pendulum-v1", "var c, s; task main = !(s > 0.9) U (c > 0.95);", {"c": 0, "s": 1}),
+]
+
+
+@pytest.mark.parametrize("name,spec,variables", GYM_TASKS, ids=[t[0] for t in GYM_TASKS])
+def test_gymnasium_check_env_and_make_of_the_spec(name, spec, variables):
+    """Issue 27, row 1: check_env crashed and gymnasium.make(wrapped.spec) failed (the wrapper
+    did not record its constructor's arguments)."""
+    from gymnasium.utils.env_checker import check_env
+
+    env = tlc.gym.TemporalLogicWrapper(gymnasium.make(name), spec, variables=variables, reward="potential")
+    with pytest.warns(UserWarning, match="different from the unwrapped"):
+        check_env(env, skip_render_check=True)
+    again = gymnasium.make(env.spec)
+    assert again.spec.additional_wrappers[-1].name == "TemporalLogicWrapper"
+    assert again.observation_space == env.observation_space
+    for seed in [0, 1]:
+        a, b = env.reset(seed=seed), again.reset(seed=seed)
+        assert np.array_equal(a[0], b[0])
+        env.action_space.seed(seed)
+        for _ in range(60):
+            action = env.action_space.sample()
+            x, y = env.step(action), again.step(action)
+            assert np.array_equal(x[0], y[0]) and x[1:4] == y[1:4], (seed, x[1:4], y[1:4])
+            if x[2] or x[3]:
+                break

@@ -34,7 +34,7 @@ __all__ = [
 Variables = Union[Mapping[str, int], Sequence[str], Callable[[Any], Any]]
 
 
-class TemporalLogicWrapper(gymnasium.Wrapper):
+class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
     """An environment with a vector observation as the FSA-augmented MDP of SPEC 7.
 
     ``artifact`` is a :class:`tlc.Artifact` or a spec (text or a path) compiled on the spot;
@@ -87,7 +87,24 @@ class TemporalLogicWrapper(gymnasium.Wrapper):
         horizon: Optional[int] = None,
         on_non_finite: str = "raise",
     ) -> None:
-        super().__init__(env)
+        # recorded, as every Gymnasium wrapper does: `env.spec` then rebuilds the stack
+        # (`gymnasium.make(env.spec)`, `check_env`)
+        gymnasium.utils.RecordConstructorArgs.__init__(
+            self,
+            artifact=artifact,
+            variables=variables,
+            task=task,
+            reward=reward,
+            gamma=gamma,
+            one_hot=one_hot,
+            guidance=guidance,
+            end_on_trap=end_on_trap,
+            w=w,
+            rho_max=rho_max,
+            horizon=horizon,
+            on_non_finite=on_non_finite,
+        )
+        gymnasium.Wrapper.__init__(self, env)
         if artifact is None:
             raise _tlc.UsageError("error: the wrapper needs an artifact or a spec")
         if on_non_finite not in ("raise", "fail"):
