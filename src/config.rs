@@ -11,6 +11,49 @@ pub fn read_config<T: serde::de::DeserializeOwned>(
     text: &str,
     check: impl FnOnce(&T) -> Result<()>,
 ) -> Result<T> {
+    read_located(name, text, check, |config| Ok(config))
+}
+
+/// Reads a TOML config as [`read_config`] does, but every field the file leaves out, in any
+/// table, has its value in `defaults` (not in its type's `Default`): a world whose defaults
+/// differ from another's (the grid's `[mdp]` and `[q]`) keeps them under a partial table.
+pub fn read_config_over<T: serde::de::DeserializeOwned + serde::Serialize>(
+    name: &str,
+    text: &str,
+    defaults: &T,
+    check: impl FnOnce(&T) -> Result<()>,
+) -> Result<T> {
+    let internal = |what: &str, e: &dyn std::fmt::Display| {
+        Error::new(ErrorKind::Internal, format!("{name}: {what}: {e}"))
+    };
+    // the file already deserialised once (errors located there); now over the defaults
+    read_located(name, text, check, |_: T| {
+        let mut merged = toml::Table::try_from(defaults).map_err(|e| internal("defaults", &e))?;
+        let given: toml::Table = toml::from_str(text).map_err(|e| internal("reread", &e))?;
+        overlay(&mut merged, given);
+        merged.try_into().map_err(|e| internal("merge", &e))
+    })
+}
+
+/// `given` written over `base`: tables merged key by key, any other value replaced.
+fn overlay(base: &mut toml::Table, given: toml::Table) {
+    for (key, value) in given {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(g)) => overlay(b, g),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
+    }
+}
+
+/// Deserialises `text`, then `finish`es and checks it, errors located in the file.
+fn read_located<T: serde::de::DeserializeOwned>(
+    name: &str,
+    text: &str,
+    check: impl FnOnce(&T) -> Result<()>,
+    finish: impl FnOnce(T) -> Result<T>,
+) -> Result<T> {
     let source = crate::span::Source::new(name, text);
     let config: T = toml::from_str(text).map_err(|e| {
         let mut message = e.message().trim_end().lines().collect::<Vec<_>>().join(": ");
@@ -25,6 +68,7 @@ pub fn read_config<T: serde::de::DeserializeOwned>(
             None => Error::new(ErrorKind::Usage, format!("{name}: {message}")),
         }
     })?;
+    let config = finish(config)?;
     check(&config).map_err(|e| {
         if !e.labels().is_empty() {
             return e;

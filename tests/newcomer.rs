@@ -93,7 +93,7 @@ fn the_readme_lists_every_config_field_with_its_default() {
         let end = start + readme[start..].find("```").expect("its end");
         readme[start..end].to_string()
     };
-    let grid = block("Every config field has the paper's value by default");
+    let grid = block("Every config field has a default: the study's");
     let parsed = tlc::runtime::run::grid::GridConfig::from_toml("README", &grid)
         .unwrap_or_else(|e| panic!("{}", e.render()));
     assert_eq!(parsed, tlc::runtime::run::grid::GridConfig::default());

@@ -250,9 +250,35 @@ fn target_kl_stops_the_epochs_early_on_any_thread_count() {
     assert!(PpoConfig::from_toml("run.toml", "target_kl = 0.0\n").is_err());
 }
 
-/// The shipped paper configs are the paper's settings, which are today's defaults (SPEC 9).
+/// A grid config that sets one field of a table keeps the grid's defaults for the rest of it
+/// (not the table type's own, which are the paper's).
 #[test]
-fn the_paper_configs_are_the_defaults() {
+fn a_partial_table_keeps_the_grid_defaults() {
+    use tlc::runtime::mdp::RewardName;
+    use tlc::runtime::run::grid::GridConfig;
+    let c = GridConfig::from_toml(
+        "run.toml",
+        "[mdp]\nend_on_trap = false\n[q]\nseed_is_not_here = 1\n",
+    );
+    let e = c.unwrap_err().render();
+    assert!(e.contains("seed_is_not_here") && e.contains("run.toml"), "{e}");
+    let c = GridConfig::from_toml("run.toml", "[mdp]\nend_on_trap = false\n[q]\ngamma = 0.9\n")
+        .unwrap();
+    let d = GridConfig::default();
+    assert!(!c.mdp.end_on_trap && c.q.gamma == 0.9);
+    assert_eq!((c.mdp.reward, c.mdp.w), (RewardName::Acceptance, 0.0));
+    assert_eq!((c.q.learning_rate, c.q.initial, c.q.updates), (1.0, 1.0, 300_000));
+    assert_eq!(GridConfig { mdp: d.mdp, q: d.q, ..c.clone() }, d);
+    // a value out of range is still located on its line
+    let e = GridConfig::from_toml("run.toml", "[q]\nlearning_rate = 2.0\n").unwrap_err().render();
+    assert!(e.contains("q.learning_rate") && e.contains("learning_rate = 2.0"), "{e}");
+}
+
+/// The shipped paper configs are the paper's settings (SPEC 9): the particle's are today's
+/// defaults; the grid's were until the grid study (issue 29), whose settings
+/// (`configs/grid-shortest.toml`) are the grid's defaults now.
+#[test]
+fn the_paper_configs_are_the_papers_and_the_shortest_the_grid_defaults() {
     let text = std::fs::read_to_string("configs/paper-particle.toml").unwrap();
     let mut c = PpoConfig::from_toml("configs/paper-particle.toml", &text).unwrap();
     assert_eq!(c.mdp.horizon, Some(150));
@@ -263,5 +289,12 @@ fn the_paper_configs_are_the_defaults() {
         tlc::runtime::run::grid::GridConfig::from_toml("configs/paper-grid.toml", &text).unwrap();
     assert_eq!(g.mdp.horizon, Some(100));
     g.mdp.horizon = None;
-    assert_eq!(g, tlc::runtime::run::grid::GridConfig::default());
+    assert_eq!(g, tlc::runtime::run::grid::GridConfig::paper());
+    // the paper's values are the learner's and the MDP's own defaults, whatever the world's
+    assert_eq!(g.q, tlc::runtime::learn::qlearn::QConfig::default());
+    assert_eq!(g.mdp, tlc::runtime::mdp::MdpConfig::default());
+    let text = std::fs::read_to_string("configs/grid-shortest.toml").unwrap();
+    let s = tlc::runtime::run::grid::GridConfig::from_toml("configs/grid-shortest.toml", &text)
+        .unwrap();
+    assert_eq!(s, tlc::runtime::run::grid::GridConfig::default());
 }

@@ -41,7 +41,7 @@ fn runs() -> Vec<Run> {
                 name: format!("grid-q-{variant}-{reward}"),
                 args: vec!["--env".into(), "grid".into(), "--fsa".into(), format!("fixtures/specs/{spec}")],
                 config: format!(
-                    "seed = 7\neval_episodes = 20\n[mdp]\nreward = \"{reward}\"\n[q]\nupdates = 30000\nlog_every = 3000\nlearning_rate = 0.3\nepsilon_steps = 20000\n"
+                    "seed = 7\neval_episodes = 20\n[mdp]\nreward = \"{reward}\"\nw = 0.2\n[q]\nupdates = 30000\nlog_every = 3000\nlearning_rate = 0.3\nepsilon_steps = 20000\ninitial = 0.0\n"
                 ),
                 files: ["metrics.csv", "summary.json", "qtable.json"],
             });

@@ -17,12 +17,13 @@ use crate::plot;
 use crate::runtime::env::grid::Grid;
 use crate::runtime::learn::qlearn::{self, QConfig};
 use crate::runtime::learn::{mean_std, MetricsRow};
-use crate::runtime::mdp::{Mdp, MdpConfig, Settings};
+use crate::runtime::mdp::{Mdp, MdpConfig, RewardName, Settings};
 
 /// The grid's horizon when `[mdp] horizon` is not set (SPEC 8.1).
 pub const GRID_HORIZON: usize = 100;
 
-/// A grid training run's config (`--config run.toml`; every field has the paper's default).
+/// A grid training run's config (`--config run.toml`; every field has a default, see
+/// [`GridConfig::default`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GridConfig {
@@ -58,8 +59,28 @@ impl Default for PlotConfig {
     }
 }
 
+/// The defaults of `tlc train --env grid`: what the grid study found to reach 100% success at
+/// the optimal episode length on every task of `studies/grid.toml` and on two tasks held out of
+/// it (`docs/study-grid`), every seed: a reward of 1 paid once, at acceptance (`acceptance`,
+/// w = 0), Q started optimistic (1.0, the largest return) and learned with rate 1 (the grid is
+/// deterministic), 3·10⁵ updates. A departure from the paper (SPEC 9), whose settings
+/// [`GridConfig::paper`] and `configs/paper-grid.toml` keep.
 impl Default for GridConfig {
     fn default() -> Self {
+        let paper = GridConfig::paper();
+        GridConfig {
+            mdp: MdpConfig { reward: RewardName::Acceptance, w: 0.0, ..paper.mdp },
+            q: QConfig { learning_rate: 1.0, initial: 1.0, updates: 300_000, ..paper.q },
+            ..paper
+        }
+    }
+}
+
+impl GridConfig {
+    /// The paper's settings (SPEC 9, section 6.1.1): equations 7 and 11 with w = 0.2, learning
+    /// rate 0.03, Q from 0, 1.5·10⁵ updates; `configs/paper-grid.toml`. Under them neither
+    /// variant's greedy policy finishes the paper's task.
+    pub fn paper() -> GridConfig {
         GridConfig {
             seed: 0,
             size: 9,
@@ -69,12 +90,11 @@ impl Default for GridConfig {
             plot: PlotConfig::default(),
         }
     }
-}
 
-impl GridConfig {
-    /// Reads a TOML config; errors say which field is wrong.
+    /// Reads a TOML config; errors say which field is wrong. What the file leaves out, in any
+    /// table, is [`GridConfig::default`]'s.
     pub fn from_toml(name: &str, text: &str) -> Result<GridConfig> {
-        crate::config::read_config(name, text, GridConfig::check)
+        crate::config::read_config_over(name, text, &GridConfig::default(), GridConfig::check)
     }
 
     /// Checks every value's range.

@@ -213,11 +213,39 @@ impl Job<'_> {
         ))
     }
 
-    /// Trains (unless the run is already there) and reads the run back.
+    /// Whether the run in `dir` was trained with the config this job would use (a suite or
+    /// defaults edited since are trained anew, not read back stale).
+    fn trained_as_now(&self, dir: &Path) -> bool {
+        let Ok(text) = std::fs::read_to_string(dir.join("config.toml")) else { return false };
+        let name = dir.join("config.toml").display().to_string();
+        match self.settings.learner {
+            Learner::Q => {
+                let Ok(mut saved) = GridConfig::from_toml(&name, &text) else { return false };
+                let mut now = self.grid.expect("read for q").clone();
+                now.seed = self.seed;
+                // a run saves the horizon it used; the config may leave it to the world
+                now.mdp.horizon = now.mdp.horizon.or(Some(World::Grid.horizon()));
+                saved.mdp.horizon = saved.mdp.horizon.or(Some(World::Grid.horizon()));
+                saved == now
+            }
+            Learner::Ppo => {
+                let Ok(saved) = PpoConfig::from_toml(&name, &text) else { return false };
+                let mut now = self.ppo.expect("read for ppo").clone();
+                now.seed = self.seed;
+                now.threads = 1;
+                let h = now.horizon.take().unwrap_or(World::Grid.horizon());
+                now.mdp.horizon.get_or_insert(h);
+                saved == now
+            }
+        }
+    }
+
+    /// Trains (unless the run is already there, trained as now) and reads the run back.
     fn run(&self, out: &Path) -> Result<RunResult> {
         let dir = self.dir(out);
         let root = self.artifact.root.index();
-        if !dir.join("summary.json").exists() {
+        if !dir.join("summary.json").exists() || !self.trained_as_now(&dir) {
+            let _ = std::fs::remove_dir_all(&dir);
             match self.settings.learner {
                 Learner::Q => {
                     let mut config = self.grid.expect("read for q").clone();
@@ -229,7 +257,6 @@ impl Job<'_> {
                     config.seed = self.seed;
                     // the study runs in parallel already; results do not depend on threads
                     config.threads = 1;
-                    let _ = std::fs::remove_dir_all(&dir);
                     train_ppo(World::Grid, &config, self.artifact, root, &dir, false, &mut |_| {})?;
                 }
             }

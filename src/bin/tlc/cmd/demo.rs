@@ -38,7 +38,7 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         ),
         (
             "paper",
-            GridConfig::default(),
+            GridConfig::paper(),
             "learning rate 0.03 leaves Q unconverged after 1.5e5 updates, and the paper's reward \
              can pay hovering more than finishing",
         ),
@@ -51,7 +51,7 @@ pub fn run(args: &DemoArgs, out: &mut impl Write) -> Result<Outcome> {
         &format!(
             "The paper's grid task (section 6.1.1), hierarchical and flat, tabular Q-learning, \
              {} seed{} each.\nFirst the settings that reach the optimum \
-             (configs/grid-shortest.toml), then the paper's settings for comparison.\n",
+             (the defaults of `tlc train`, configs/grid-shortest.toml), then the paper's settings for comparison.\n",
             args.seeds,
             if args.seeds == 1 { "" } else { "s" }
         ),
