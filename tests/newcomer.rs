@@ -69,6 +69,15 @@ fn plot_draws_q_learning_and_ppo_runs_on_one_axis() {
     std::fs::create_dir_all(&ppo).unwrap();
     std::fs::copy(grid.join("metrics.csv"), ppo.join("metrics.csv")).unwrap();
     std::fs::write(ppo.join("checkpoint.json"), "{}").unwrap();
+    // the success rate is a curve of its own, beside the length (issue 26 row 11): the
+    // metrics' `success_fraction`, point for point
+    let curve = tlc::runtime::run::metrics::read_curve(&grid).unwrap();
+    let metrics = std::fs::read_to_string(grid.join("metrics.csv")).unwrap();
+    let header: Vec<&str> = metrics.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "success_fraction").unwrap();
+    let success: Vec<f64> =
+        metrics.lines().skip(1).map(|l| l.split(',').nth(col).unwrap().parse().unwrap()).collect();
+    assert_eq!(curve.points.iter().map(|p| p.success).collect::<Vec<_>>(), success);
     let out = d.join("mixed.png");
     let o = tlc(&["plot", s(&grid), s(&ppo), "-o", s(&out)]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
@@ -81,7 +90,7 @@ fn plot_draws_q_learning_and_ppo_runs_on_one_axis() {
 }
 
 /// The README's config listings are the defaults, field for field: the grid's (after "Every
-/// config field has the paper's value by default") and PPO's (after "each documented on its
+/// config field has a default: the study's") and PPO's (after "each documented on its
 /// field").
 #[test]
 fn the_readme_lists_every_config_field_with_its_default() {

@@ -195,6 +195,12 @@ pub fn grid_regions(artifact: &Artifact, size: i64) -> Vec<plot::Region> {
 }
 
 /// Trains on `artifact`'s task `root` and writes the run directory `out`, and, with `trace`,
+/// The title of an arrow-map panel: the automaton states of the tuple by task, `phi1 in q1,
+/// phi2 in q0` (states, not truth values: issue 26 row 11 found `phi1=1 phi2=0` read so).
+fn arrow_title(names: &[String], tuple: &[u32]) -> String {
+    names.iter().zip(tuple).map(|(n, q)| format!("{n} in q{q}")).collect::<Vec<_>>().join(", ")
+}
+
 /// every training step's reward as JSON lines to that file; `progress` sees each metrics row.
 pub fn train_grid(
     artifact: &Artifact,
@@ -297,13 +303,7 @@ pub fn train_grid(
     let panels: Vec<plot::ArrowPanel> = tuples
         .iter()
         .map(|tuple| plot::ArrowPanel {
-            // automaton states, not truth values: `phi1 in q1`
-            title: names
-                .iter()
-                .zip(tuple)
-                .map(|(n, q)| format!("{n} in q{q}"))
-                .collect::<Vec<_>>()
-                .join(", "),
+            title: arrow_title(&names, tuple),
             actions: (0..config.size * config.size)
                 .map(|c| q.greedy(q.index(c as usize, tuple)))
                 .collect(),
@@ -381,4 +381,15 @@ fn write_run(
         super::write_atomic(out, name, &text)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arrow_titles_name_automaton_states() {
+        let names = ["phi1".to_string(), "phi2".to_string(), "main".to_string()];
+        assert_eq!(arrow_title(&names, &[1, 0, 2]), "phi1 in q1, phi2 in q0, main in q2");
+    }
 }

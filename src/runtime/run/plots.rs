@@ -12,6 +12,12 @@ use crate::runtime::env::particle::{Particle, REGION_RADIUS, SUB_NAMES};
 /// The most evaluation episodes `trajectories.png` draws.
 pub const TRAJECTORIES: usize = 6;
 
+/// How many episodes `trajectories.png` draws: the evaluation's, at most [`TRAJECTORIES`]
+/// (issue 26 row 11: 6 panels were drawn for 5 episodes, one of them a seventh episode).
+fn panels_shown(eval_episodes: usize) -> usize {
+    TRAJECTORIES.min(eval_episodes)
+}
+
 /// Writes `learning_curve.png` and `trajectories.png` (the first evaluation episodes, the
 /// same as `summary.json`'s) of the PPO run in `dir`.
 pub fn write(dir: &Path) -> Result<()> {
@@ -19,8 +25,7 @@ pub fn write(dir: &Path) -> Result<()> {
     let title = curve.label.clone();
     plot::learning_curves(&dir.join("learning_curve.png"), &title, &[curve])?;
     let run = open_run(dir)?;
-    // the evaluation episodes, as many as summary.json has, at most TRAJECTORIES
-    let shown = TRAJECTORIES.min(run.config().eval_episodes);
+    let shown = panels_shown(run.config().eval_episodes);
     match run {
         OpenRun::Particle(mut trainer) => {
             let th = trainer.env().th();
@@ -71,5 +76,15 @@ pub fn write(dir: &Path) -> Result<()> {
             let size = GRID_SIZE as usize;
             plot::grid_trajectories(&dir.join("trajectories.png"), &title, size, &regions, &paths)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_more_panels_than_evaluation_episodes() {
+        assert_eq!(super::panels_shown(5), 5);
+        assert_eq!(super::panels_shown(1), 1);
+        assert_eq!(super::panels_shown(50), super::TRAJECTORIES);
     }
 }
