@@ -694,14 +694,13 @@ fn writers_handle_64_atoms() {
 fn messages_say_what_is_wrong() {
     let p = |p: &std::path::PathBuf| p.to_str().unwrap().to_string();
     let err = |o: &Output| text(&o.stderr);
-    // `^`: powers are not in the language
+    // `^`: powers are in the language since issue 27 (row 10), with integer exponents
     let o = tlc(&["compile", "-", "-o", "-"], Some("var x; pred A = x^2 < 3; task main = F A;"));
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let o = tlc(&["compile", "-", "-o", "-"], Some("var x; pred A = x^0.5 < 3; task main = F A;"));
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        err(&o).contains("unexpected character `^`") || err(&o).contains("unexpected character")
-    );
-    assert!(
-        err(&o).contains("powers are not in the language") && err(&o).contains("x * x"),
+        err(&o).contains("the exponent of `^` is 0.5, not an integer") && err(&o).contains("sqrt"),
         "{}",
         err(&o)
     );

@@ -15,6 +15,7 @@ use tlc::syntax::{parse_formula, parse_spec};
 mod common;
 
 use common::{formula, formula_over, trace, COLUMNS};
+use proptest::strategy::BoxedStrategy;
 
 fn fast(text: &str, tr: &Trace) -> (bool, f64) {
     let spec = tlc::load_formula(&Source::new("<formula>", text))
@@ -117,4 +118,102 @@ proptest! {
             prop_assert_eq!((v.satisfied, v.robustness), (slow.satisfied, slow.robustness), "{} at {}", text, t);
         }
     }
+}
+
+/// Arithmetic over `x` and `y` with every operator and function of the language, as text,
+/// kept finite on [`trace`]'s values (no division; `log` and `sqrt` of what is positive;
+/// `exp` of what is bounded; exponents 0 to 3).
+fn arith() -> BoxedStrategy<String> {
+    let leaf =
+        proptest::sample::select(vec!["x", "y", "0.5", "2", "3", "-1.5"]).prop_map(str::to_string);
+    leaf.prop_recursive(3, 12, 2, |e| {
+        let unary = proptest::sample::select(vec![
+            "sin(#)",
+            "cos(#)",
+            "abs(#)",
+            "-(#)",
+            "log(abs(#) + 1)",
+            "exp(sin(#))",
+            "sqrt(abs(#))",
+        ]);
+        let binary = proptest::sample::select(vec![
+            "(#) + (@)",
+            "(#) - (@)",
+            "(#) * (@)",
+            "min(#, @)",
+            "max(#, @)",
+            "norm(#, @)",
+        ]);
+        let power = prop_oneof![Just("^"), Just("**"), Just(" ^ ")];
+        prop_oneof![
+            (unary, e.clone()).prop_map(|(f, a)| f.replace('#', &a)),
+            (binary, e.clone(), e.clone())
+                .prop_map(|(f, a, b)| f.replace('#', &a).replace('@', &b)),
+            (e, power, 0i32..=3).prop_map(|(a, p, n)| format!("({a}){p}{n}")),
+        ]
+    })
+    .boxed()
+}
+
+/// Formulas whose comparisons are random [`arith`] expressions.
+fn arith_formula() -> impl Strategy<Value = String> {
+    let cmp = proptest::sample::select(vec!["<", "<=", ">", ">="]);
+    let comparison = (arith(), cmp, arith()).prop_map(|(a, op, b)| format!("({a} {op} {b})"));
+    (comparison.clone(), comparison.clone(), comparison)
+        .prop_map(|(a, b, c)| format!("F {a} & ({b} U {c})"))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 800, ..ProptestConfig::default() })]
+
+    /// Issue 27, row 10: powers, `sin`, `cos`, `exp`, `log` (and the functions before them)
+    /// evaluate as the reference semantics does, bit for bit; the lowered formula prints as
+    /// text that parses back to itself; and an artifact's predicates survive its JSON.
+    #[test]
+    fn arithmetic_agrees_with_reference_and_round_trips(text in arith_formula(), tr in trace()) {
+        let src = Source::new("<formula>", text.as_str());
+        let ast = parse_formula(&src).unwrap_or_else(|e| panic!("{}", e.render()));
+        let slow = reference::verdict(reference::Input::Formula(&ast), &tr, 100.0);
+        prop_assert_eq!(fast(&text, &tr), (slow.satisfied, slow.robustness), "{}", text);
+        let spec = tlc::load_formula(&src).unwrap();
+        let printed = spec.formula_text(&spec.task(spec.root().unwrap()).formula);
+        let again = tlc::load_formula(&Source::new("<printed>", printed.as_str()))
+            .unwrap_or_else(|e| panic!("printed text does not parse: {printed}\n{}", e.render()));
+        prop_assert_eq!(again.formula_text(&again.task(again.root().unwrap()).formula), printed.clone());
+        prop_assert_eq!(fast(&printed, &tr), fast(&text, &tr), "{} printed as {}", text, printed);
+        let art = tlc::artifact::Artifact::compile(&spec, &[], spec.root().unwrap(), false, 1000).unwrap();
+        let json = art.to_json();
+        let back = tlc::artifact::Artifact::from_json(&Source::new("a.json", json.as_str()))
+            .unwrap_or_else(|e| panic!("{}", e.render()));
+        prop_assert!(back == art, "the artifact of {} does not read back equal", text);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    /// Every finite constant of a predicate reads back from the artifact as written: serde_json
+    /// parsed some (`0.9092974268256817`, sin 2) one ulp off without `float_roundtrip`, and the
+    /// loader then refused the artifact as edited.
+    #[test]
+    fn every_constant_reads_back_from_the_artifact(
+        c in prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO
+    ) {
+        let text = format!("var x; pred A = x < {c:e}; task main = F A;");
+        let spec = tlc::load_spec(&Source::new("c.tl", text.as_str()), &[]).unwrap();
+        let art = tlc::artifact::Artifact::compile(&spec, &[], spec.root().unwrap(), false, 1000).unwrap();
+        let back = tlc::artifact::Artifact::from_json(&Source::new("c.json", art.to_json().as_str()))
+            .unwrap_or_else(|e| panic!("{text}\n{}", e.render()));
+        prop_assert!(back == art, "{}", text);
+    }
+}
+
+#[test]
+fn sin_2_reads_back_from_the_artifact() {
+    let text = "var x; pred A = x < 0.9092974268256817; task main = F A;";
+    let spec = tlc::load_spec(&Source::new("c.tl", text), &[]).unwrap();
+    let art =
+        tlc::artifact::Artifact::compile(&spec, &[], spec.root().unwrap(), false, 1000).unwrap();
+    tlc::artifact::Artifact::from_json(&Source::new("c.json", art.to_json().as_str()))
+        .unwrap_or_else(|e| panic!("{}", e.render()));
 }

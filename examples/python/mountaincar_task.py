@@ -2,8 +2,9 @@
 scripted_mountaincar.py.
 
 - ``SPEC`` (the default): first pump the car's mechanical energy up to what it takes to swing
-  back past -0.9, then reach the flag at 0.45. The energy is a var, ``e``, that the wrapper
-  computes from the observation with :func:`variables` (the spec language has no ``sin``).
+  back past -0.9, then reach the flag at 0.45. The energy is written in the spec language
+  (``sin`` and ``^``, issue 27) over the observation's two components; until the language had
+  them it was a var ``e`` computed by a Python callable, 3 µs a step.
 - ``SPEC_POSITION`` (the first version): first swing back past -0.9, then reach the flag, both
   over the position alone; with it PPO reaches the flag from 0.24 of the starting positions
   (see sb3_foreign.py).
@@ -20,13 +21,11 @@ reach -0.9 on the left slope.
 
 from __future__ import annotations
 
-import math
-from typing import List, Sequence
-
 SPEC = """
-var pos, vel, e;
-const e_back = -0.14246;       // sin(3 * -0.9) / 3: the track's height at pos = -0.9
-pred charged = e > e_back;     // enough energy to swing back past -0.9
+var pos, vel;
+const g = 0.0025;                                     // MountainCar-v0's gravity
+const e_back = sin(3 * -0.9) / 3;                     // the track's height at pos = -0.9
+pred charged = sin(3 * pos) / 3 + vel ^ 2 / (2 * g) > e_back;   // energy to swing back past -0.9
 pred flag = pos > 0.45;
 task swing = F charged;
 task climb = F flag;
@@ -42,20 +41,8 @@ task climb = F flag;
 task main = F (swing & F climb);
 """
 
-#: MountainCar-v0's gravity constant.
-GRAVITY = 0.0025
-
-
-def variables(obs: Sequence[float]) -> List[float]:
-    """The values of ``SPEC``'s vars (pos, vel, e) from MountainCar's observation: ``e`` is the
-    mechanical energy over gravity, the height the car could coast to. A module-level function,
-    so that the wrapper pickles."""
-    pos, vel = float(obs[0]), float(obs[1])
-    return [pos, vel, math.sin(3.0 * pos) / 3.0 + vel * vel / (2.0 * GRAVITY)]
-
-
-#: ``SPEC_POSITION``'s vars are observation components.
-VARIABLES_POSITION = {"pos": 0, "vel": 1}
+#: Both specs' vars are observation components.
+VARIABLES = {"pos": 0, "vel": 1}
 
 #: The tasks by name: (spec, variables for the wrapper).
-TASKS = {"energy": (SPEC, variables), "position": (SPEC_POSITION, VARIABLES_POSITION)}
+TASKS = {"energy": (SPEC, VARIABLES), "position": (SPEC_POSITION, VARIABLES)}

@@ -5,9 +5,8 @@ with Stable-Baselines3 PPO.
     examples/python/run.sh sb3_foreign --task position --reward paper   # the first version: 0.24
 
 The task (mountaincar_task.SPEC), hierarchical with two sub-tasks: first pump the car's
-mechanical energy up to what it takes to swing back past -0.9 (``e > e_back``, where the var
-``e = sin(3*pos)/3 + vel**2/(2*0.0025)`` is computed from the observation by the callable
-``mountaincar_task.variables``: the spec language has no ``sin``), then reach the flag at 0.45.
+mechanical energy up to what it takes to swing back past -0.9 (``sin(3 * pos) / 3 + vel ^ 2 /
+(2 * g) > e_back``, in the spec language over the observation), then reach the flag at 0.45.
 The wrapper pays SPEC 7's potential-based reward (the sparse 1 per high-level step plus
 γ·Φ(s') − Φ(s), Φ = w·ρ of the dense term, w = 0.2) instead of MountainCar's -1 per step, appends
 the guidance (ρ of the dense term and its gradient) to the observation, and ends the episode
@@ -16,7 +15,9 @@ when the task is done; success is counted over 50 deterministic episodes (reset 
 update, batch 64, 4 epochs, GAE lambda 0.98, γ 0.99, no entropy bonus, observations and
 rewards normalised by VecNormalize), 10^5 steps.
 
-Results on this machine (2 cores shared, load about 3, one thread, 10^5 steps): success 1.00
+Results on this machine (2 cores shared, load about 3, one thread, 10^5 steps; measured when
+the energy was a third var computed by a Python callable, so that the guidance had a third
+gradient component, since written in the spec language and not measured again): success 1.00
 for seeds 0 to 4, 25 to 35 s each, imports and evaluation included. Seed 0: 0.70 after 2·10^4
 steps (8 s), 1.00 after 5·10^4 (14 s) and 5·10^5 (105 s), and 1.00 with ``--no-guidance``.
 

@@ -234,6 +234,33 @@ def test_deep_artifacts_load_and_hostile_hoa_is_refused(tmp_path):
             tlc.import_hoa(hostile)
 
 
+def test_powers_and_functions_against_numpy():
+    """Issue 27, row 10: `^`, `**`, sin, cos, exp, log in predicates, their robustness (the
+    difference of the two sides) against numpy's on random observations."""
+    spec = """
+    var x, y;
+    const k = 3;
+    pred A = (x - 2)^2 + (y - 3)**2 < 1;
+    pred B = sin(x) * cos(y) + exp(-x) - log(y + 5) > 0.2;
+    pred C = -x^k + 2 ^ 2 ^ 2 >= x ** -2;
+    task main = F A;
+    """
+    art = tlc.compile(spec)
+    sides = {
+        "A": lambda x, y: 1 - ((x - 2) ** 2 + (y - 3) ** 2),
+        "B": lambda x, y: np.sin(x) * np.cos(y) + np.exp(-x) - np.log(y + 5) - 0.2,
+        "C": lambda x, y: (-(x**3) + 16) - x ** -2.0,
+    }
+    rng = np.random.default_rng(7)
+    points = rng.uniform(-4, 4, size=(300, 2))
+    for name, side in sides.items():
+        for x, y in points:
+            got = tlc.check(spec.replace("F A;", f"F {name};"), np.array([[x, y]])).robustness
+            want = float(np.clip(side(x, y), -100.0, 100.0))
+            assert got == pytest.approx(want, rel=1e-12, abs=1e-12), (name, x, y, got, want)
+    assert [p for _, p in art.predicates][:1] == ["(x - 2) ^ 2 + (y - 3) ^ 2 < 1"]
+
+
 def test_hoa_import_and_equiv(in_root):
     art = tlc.compile("fixtures/specs/particle.tl", flat=True)
     for task in ["R1", "R2", "R3"]:

@@ -52,8 +52,10 @@ def train_trace(tmp_path, flat: bool, reward: str) -> List[List[dict]]:
     tlc.compile(str(FIXTURES / "specs/grid.tl"), flat=flat).save(fsa)
     config = tmp_path / "run.toml"
     config.write_text(
-        f'seed = 3\neval_episodes = 1\n[mdp]\nreward = "{reward}"\n'
-        "[q]\nupdates = 2500\nlog_every = 500\nepsilon_steps = 2500\n[plot]\ntrajectories = 1\n"
+        # w, the learning rate and Q's start the paper's (the wrapper's w; not the grid defaults)
+        f'seed = 3\neval_episodes = 1\n[mdp]\nreward = "{reward}"\nw = 0.2\n'
+        "[q]\nupdates = 2500\nlog_every = 500\nepsilon_steps = 2500\nlearning_rate = 0.03\n"
+        "initial = 0.0\n[plot]\ntrajectories = 1\n"
     )
     trace = tmp_path / "steps.jsonl"
     run_cli(["train", "--env", "grid", "--fsa", str(fsa), "--config", str(config),
@@ -427,3 +429,29 @@ def test_gymnasium_check_env_and_make_of_the_spec(name, spec, variables):
             assert np.array_equal(x[0], y[0]) and x[1:4] == y[1:4], (seed, x[1:4], y[1:4])
             if x[2] or x[3]:
                 break
+
+
+def test_acrobot_tip_height_in_the_spec_language():
+    """Issue 27, row 10: the Acrobot tip height, once a Python callable, written in the spec
+    language over the observation (examples/python/acrobot_task.py), equals Gymnasium's own
+    `-cos(θ1) - cos(θ1 + θ2)` computed from the env's state."""
+    import sys
+
+    sys.path.insert(0, str(FIXTURES.parent / "examples" / "python"))
+    import acrobot_task
+
+    env = tlc.gym.TemporalLogicWrapper(
+        gymnasium.make("Acrobot-v1"), acrobot_task.HIGH, variables=acrobot_task.VARIABLES
+    )
+    obs, _ = env.reset(seed=3)
+    env.action_space.seed(3)
+    for _ in range(200):
+        obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        theta1, theta2 = env.unwrapped.state[0], env.unwrapped.state[1]
+        height = -np.cos(theta1) - np.cos(theta2 + theta1)
+        got = tlc.check(env.artifact, obs[None, :6].astype(np.float64)).robustness
+        assert got == pytest.approx(height - 1.0, abs=1e-6), (got, height)
+        if terminated or truncated:
+            obs, _ = env.reset()
+    for name, spec in acrobot_task.TASKS.items():
+        assert tlc.compile(spec).tasks == ["main"], name

@@ -68,7 +68,12 @@ pub enum ExprJson {
     Sub(Box<ExprJson>, Box<ExprJson>),
     Mul(Box<ExprJson>, Box<ExprJson>),
     Div(Box<ExprJson>, Box<ExprJson>),
-    Call { name: String, args: Vec<ExprJson> },
+    Call {
+        name: String,
+        args: Vec<ExprJson>,
+    },
+    /// `e ^ n`: `{"pow": [e, n]}`
+    Pow(Box<ExprJson>, i32),
 }
 
 #[derive(Debug, Serialize, Deserialize)]

@@ -279,6 +279,15 @@ impl Loader<'_> {
             ExprJson::Div(a, b) => {
                 Expr::Binary(ArithOp::Div, Box::new(sub(a, "div[0]")?), Box::new(sub(b, "div[1]")?))
             }
+            ExprJson::Pow(a, n) if n.unsigned_abs() <= crate::logic::MAX_EXPONENT as u32 => {
+                Expr::Pow(Box::new(sub(a, "pow[0]")?), *n)
+            }
+            ExprJson::Pow(_, n) => {
+                return Err((self.bad)(
+                    &format!("{path}.pow[1]"),
+                    format!("exponent {n} is outside -{m}..={m}", m = crate::logic::MAX_EXPONENT),
+                ))
+            }
             ExprJson::Call { name, args } => {
                 let f = Func::from_name(name).ok_or_else(|| {
                     (self.bad)(&format!("{path}.call.name"), format!("unknown function `{name}`"))
@@ -288,8 +297,7 @@ impl Loader<'_> {
                     .enumerate()
                     .map(|(i, a)| sub(a, &format!("call.args[{i}]")))
                     .collect::<Result<Vec<_>>>()?;
-                let unary = matches!(f, Func::Abs | Func::Sqrt);
-                if args.is_empty() || (unary && args.len() != 1) {
+                if args.is_empty() || (f.is_unary() && args.len() != 1) {
                     return Err((self.bad)(
                         &format!("{path}.call.args"),
                         format!("wrong number of arguments for `{name}`"),

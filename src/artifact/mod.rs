@@ -323,6 +323,7 @@ fn expr_json(e: &Expr) -> ExprJson {
         Expr::Binary(ArithOp::Sub, x, y) => ExprJson::Sub(b(x), b(y)),
         Expr::Binary(ArithOp::Mul, x, y) => ExprJson::Mul(b(x), b(y)),
         Expr::Binary(ArithOp::Div, x, y) => ExprJson::Div(b(x), b(y)),
+        Expr::Pow(a, n) => ExprJson::Pow(b(a), *n),
         Expr::Call(f, args) => ExprJson::Call {
             name: f.name().to_string(),
             args: args.iter().map(expr_json).collect(),

@@ -99,6 +99,16 @@ impl<'a> Reference<'a> {
                 _ => panic!("`{}` is not a number", n.name),
             },
             ExprKind::Neg(a) => -self.value(a, t),
+            // the exponent a checked integer; repeated multiplication, as SPEC's semantics say
+            ExprKind::Power(a, n) => {
+                let (x, n) = (self.value(a, t), self.value(n, t));
+                let p = (0..n.abs() as u32).fold(1.0, |acc, _| acc * x);
+                if n < 0.0 {
+                    1.0 / p
+                } else {
+                    p
+                }
+            }
             ExprKind::Binary(op, a, b) => arith(*op, self.value(a, t), self.value(b, t)),
             ExprKind::Call(f, args) => Func::from_name(&f.name)
                 .expect("known function")

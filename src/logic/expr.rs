@@ -16,6 +16,14 @@ pub enum Func {
     Max,
     /// `norm(e1, ..., ek)`, the Euclidean norm.
     Norm,
+    /// `sin(e)`, of radians
+    Sin,
+    /// `cos(e)`, of radians
+    Cos,
+    /// `exp(e)`
+    Exp,
+    /// `log(e)`, the natural logarithm (−∞ at 0, NaN below)
+    Log,
 }
 
 impl Func {
@@ -27,6 +35,10 @@ impl Func {
             "min" => Func::Min,
             "max" => Func::Max,
             "norm" => Func::Norm,
+            "sin" => Func::Sin,
+            "cos" => Func::Cos,
+            "exp" => Func::Exp,
+            "log" => Func::Log,
             _ => return None,
         })
     }
@@ -39,7 +51,16 @@ impl Func {
             Func::Min => "min",
             Func::Max => "max",
             Func::Norm => "norm",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Exp => "exp",
+            Func::Log => "log",
         }
+    }
+
+    /// Whether the function takes exactly one argument.
+    pub fn is_unary(self) -> bool {
+        !matches!(self, Func::Min | Func::Max | Func::Norm)
     }
 
     /// Applies the function.
@@ -51,6 +72,10 @@ impl Func {
             Func::Min => args.fold(f64::INFINITY, f64::min),
             Func::Max => args.fold(f64::NEG_INFINITY, f64::max),
             Func::Norm => args.map(|a| a * a).sum::<f64>().sqrt(),
+            Func::Sin => args.next().map_or(f64::NAN, f64::sin),
+            Func::Cos => args.next().map_or(f64::NAN, f64::cos),
+            Func::Exp => args.next().map_or(f64::NAN, f64::exp),
+            Func::Log => args.next().map_or(f64::NAN, f64::ln),
         }
     }
 }
@@ -68,6 +93,23 @@ pub enum Expr {
     Binary(ArithOp, Box<Expr>, Box<Expr>),
     /// `f(e, ...)`
     Call(Func, Vec<Expr>),
+    /// `e ^ n`, an integer power (see [`power`]).
+    Pow(Box<Expr>, i32),
+}
+
+/// The largest exponent magnitude of `e ^ n`.
+pub const MAX_EXPONENT: i32 = 64;
+
+/// `x ^ n`: `x` multiplied by itself `n` times from the left (1 for `n = 0`, `0 ^ 0`
+/// included), and `1 / x ^ -n` for negative `n`; the same bits on every machine (not
+/// `powi`, whose method the compiler chooses).
+pub fn power(x: f64, n: i32) -> f64 {
+    let p = (0..n.unsigned_abs()).fold(1.0, |acc, _| acc * x);
+    if n < 0 {
+        1.0 / p
+    } else {
+        p
+    }
 }
 
 /// Applies an arithmetic operator.
@@ -97,6 +139,14 @@ impl Expr {
         }
     }
 
+    /// `e ^ n`, folded when `e` is a number.
+    pub fn pow(e: Expr, n: i32) -> Expr {
+        match e {
+            Expr::Num(v) => Expr::Num(power(v, n)),
+            e => Expr::Pow(Box::new(e), n),
+        }
+    }
+
     /// `f(args)`, folded when every argument is a number.
     pub fn call(f: Func, args: Vec<Expr>) -> Expr {
         if args.iter().all(|a| matches!(a, Expr::Num(_))) {
@@ -117,6 +167,7 @@ impl Expr {
             Expr::Neg(e) => -e.eval(var),
             Expr::Binary(op, a, b) => arith(*op, a.eval(var), b.eval(var)),
             Expr::Call(f, args) => f.apply(args.iter().map(|a| a.eval(var))),
+            Expr::Pow(e, n) => power(e.eval(var), *n),
         }
     }
 
@@ -128,6 +179,7 @@ impl Expr {
             Expr::Neg(e) => e.has_non_finite(),
             Expr::Binary(_, a, b) => a.has_non_finite() || b.has_non_finite(),
             Expr::Call(_, args) => args.iter().any(Expr::has_non_finite),
+            Expr::Pow(e, _) => e.has_non_finite(),
         }
     }
 
@@ -143,7 +195,8 @@ impl Expr {
             Expr::Binary(ArithOp::Mul | ArithOp::Div, ..) => 2,
             Expr::Neg(_) => 3,
             Expr::Num(v) if v.is_sign_negative() => 3,
-            _ => 4,
+            Expr::Pow(..) => 4,
+            _ => 5,
         }
     }
 
@@ -179,6 +232,11 @@ impl Expr {
                 };
                 out.push_str(sym);
                 b.write_at(out, level + 1, var);
+            }
+            Expr::Pow(e, n) => {
+                // the base an atom: `(x - 1) ^ 2`, `(x ^ 2) ^ 3`, `(-2) ^ 2`
+                e.write_at(out, 5, var);
+                out.push_str(&format!(" ^ {n}"));
             }
             Expr::Call(f, args) => {
                 out.push_str(f.name());

@@ -13,7 +13,7 @@ mod print;
 
 use std::sync::Arc;
 
-pub use expr::{arith, verdict, ArithOp, CmpOp, Expr, Func, Predicate};
+pub use expr::{arith, power, verdict, ArithOp, CmpOp, Expr, Func, Predicate, MAX_EXPONENT};
 pub use formula::{Atom, Formula, Literal, Node, PredId, TaskId, VarId};
 pub use lower::{lower_formula, lower_spec, parse_override, spot_juxtaposition, Overrides};
 

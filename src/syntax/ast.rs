@@ -92,6 +92,8 @@ pub enum ExprKind {
     Neg(Box<ExprAst>),
     /// `e1 op e2`
     Binary(ArithOp, Box<ExprAst>, Box<ExprAst>),
+    /// `e ^ n` (also `e ** n`): the exponent an integer constant, checked when lowered
+    Power(Box<ExprAst>, Box<ExprAst>),
     /// `abs(e)`, `min(e, ...)`, ...
     Call(Ident, Vec<ExprAst>),
 }

@@ -33,6 +33,8 @@ pub enum Sym {
     Star,
     /// `/`
     Slash,
+    /// `^` `**`
+    Power,
     /// `->` `=>` `→` `⇒`
     Implies,
     /// `|` `||` `or` `∨`
@@ -83,6 +85,7 @@ impl Sym {
             Minus => "-",
             Star => "*",
             Slash => "/",
+            Power => "^",
             Implies => "->",
             Or => "|",
             And => "&",
@@ -212,7 +215,9 @@ fn symbol(input: &str) -> Option<(Sym, &str)> {
         (b'=', _) => (Sym::Assign, 1),
         (b'+', _) => (Sym::Plus, 1),
         (b'-', _) => (Sym::Minus, 1),
+        (b'*', Some(b'*')) => (Sym::Power, 2),
         (b'*', _) => (Sym::Star, 1),
+        (b'^', _) => (Sym::Power, 1),
         (b'/', _) => (Sym::Slash, 1),
         (c, _) if c.is_ascii() => return None,
         _ => {

@@ -73,6 +73,11 @@ impl Lowerer<'_> {
                 None => return Err(self.unknown(name, &[Sort::Const], "`const NAME = VALUE;`")),
             },
             ExprKind::Neg(a) => -self.const_expr(a, decls, stack)?,
+            ExprKind::Power(a, n) => {
+                let a = self.const_expr(a, decls, stack)?;
+                let value = self.const_expr(n, decls, stack)?;
+                crate::logic::power(a, self.exponent(value, n)?)
+            }
             ExprKind::Binary(op, a, b) => {
                 let a = self.const_expr(a, decls, stack)?;
                 crate::logic::expr::arith(*op, a, self.const_expr(b, decls, stack)?)
@@ -87,6 +92,22 @@ impl Lowerer<'_> {
                     .apply(values.into_iter())
             }
         })
+    }
+
+    /// The exponent `value` of `e ^ n` as an integer, or the error at `n`.
+    fn exponent(&self, value: f64, n: &ExprAst) -> Result<i32> {
+        let m = crate::logic::MAX_EXPONENT;
+        if value.fract() == 0.0 && value.abs() <= f64::from(m) {
+            return Ok(value as i32);
+        }
+        Err(Error::at(
+            ErrorKind::WrongSort,
+            format!("the exponent of `^` is {value}, not an integer from -{m} to {m}"),
+            self.source,
+            n.span,
+            "this exponent",
+        )
+        .with_help("write `sqrt(x)` for x to the power 1/2, and `exp(y * log(x))` for x to the power y (x > 0)"))
     }
 
     pub(super) fn var_id(&mut self, name: &Ident) -> VarId {
@@ -127,6 +148,23 @@ impl Lowerer<'_> {
                 }
             },
             ExprKind::Neg(a) => Expr::negated(self.expr(a)?),
+            ExprKind::Power(a, n) => {
+                let a = self.expr(a)?;
+                let Expr::Num(value) = self.expr(n)? else {
+                    return Err(Error::at(
+                        ErrorKind::WrongSort,
+                        "the exponent of `^` reads a var",
+                        self.source,
+                        n.span,
+                        "not a constant",
+                    )
+                    .with_help(format!(
+                        "an exponent is an integer constant from -{m} to {m}: `x ^ 2`, `x ^ k` with `const k = 3;`; `exp(y * log(x))` is x to the power y for x > 0",
+                        m = crate::logic::MAX_EXPONENT
+                    )));
+                };
+                Expr::pow(a, self.exponent(value, n)?)
+            }
             ExprKind::Binary(op, a, b) => {
                 let a = self.expr(a)?;
                 Expr::binary(*op, a, self.expr(b)?)
@@ -185,6 +223,10 @@ pub(super) fn pred_hash(p: &Predicate) -> u64 {
                 Expr::Num(v) => (if *v == 0.0 { 0.0f64 } else { *v }).to_bits().hash(h),
                 Expr::Var(v) => v.hash(h),
                 Expr::Neg(a) => stack.push(a),
+                Expr::Pow(a, n) => {
+                    n.hash(h);
+                    stack.push(a);
+                }
                 Expr::Binary(op, a, b) => {
                     std::mem::discriminant(op).hash(h);
                     stack.push(b);

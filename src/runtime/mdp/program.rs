@@ -223,6 +223,10 @@ impl Compiler<'_> {
                 let args: Vec<Node> = args.iter().map(|a| self.node(a)).collect();
                 Arc::new(move |o| f.apply(args.iter().map(|a| a(o))))
             }
+            &Expr::Pow(ref a, n) => {
+                let a = self.node(a);
+                Arc::new(move |o| crate::logic::power(a(o), n))
+            }
         }
     }
 }
@@ -253,7 +257,11 @@ mod tests {
                 Just(Func::Sqrt),
                 Just(Func::Min),
                 Just(Func::Max),
-                Just(Func::Norm)
+                Just(Func::Norm),
+                Just(Func::Sin),
+                Just(Func::Cos),
+                Just(Func::Exp),
+                Just(Func::Log)
             ];
             prop_oneof![
                 inner.clone().prop_map(|e| Expr::Neg(Box::new(e))),
@@ -262,8 +270,9 @@ mod tests {
                     Box::new(a),
                     Box::new(b)
                 )),
-                (func, prop::collection::vec(inner, 0..4))
+                (func, prop::collection::vec(inner.clone(), 0..4))
                     .prop_map(|(f, args)| Expr::Call(f, args)),
+                (inner, -4i32..=4).prop_map(|(e, n)| Expr::Pow(Box::new(e), n)),
             ]
         })
     }

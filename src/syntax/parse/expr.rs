@@ -51,15 +51,28 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// `factor := "-" factor | atom`
+    /// `factor := "-" factor | power`
     pub(super) fn factor(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
         let (tok, span, rest) = self.peek(i)?;
         if tok != Tok::Sym(Sym::Minus) {
-            return self.arith_atom(i, soft);
+            return self.power(i, soft);
         }
         let (i, arg) = self.nested(rest, |r| self.factor(r, soft))?;
         let span = span.to(arg.span);
         Ok((i, ExprAst { kind: ExprKind::Neg(Box::new(arg)), span }))
+    }
+
+    /// `power := atom [ ("^" | "**") factor ]` (right-associative: `x ^ 2 ^ 3` is `x ^ 8`,
+    /// and `-x ^ 2` is `-(x ^ 2)`)
+    pub(super) fn power(&self, i: In<'a>, soft: bool) -> PResult<'a, ExprAst> {
+        let (i, base) = self.arith_atom(i, soft)?;
+        let (tok, _, rest) = self.peek(i)?;
+        if tok != Tok::Sym(Sym::Power) {
+            return Ok((i, base));
+        }
+        let (i, exponent) = self.nested(rest, |r| self.factor(r, false))?;
+        let span = base.span.to(exponent.span);
+        Ok((i, ExprAst { kind: ExprKind::Power(Box::new(base), Box::new(exponent)), span }))
     }
 
     /// `atom := NUMBER | IDENT "(" expr { "," expr } ")" | IDENT | "(" expr ")"`

@@ -38,6 +38,10 @@ pub const FUNCTIONS: &[(&str, usize, usize)] = &[
     ("min", 1, usize::MAX),
     ("max", 1, usize::MAX),
     ("norm", 1, usize::MAX),
+    ("sin", 1, 1),
+    ("cos", 1, 1),
+    ("exp", 1, 1),
+    ("log", 1, 1),
 ];
 
 /// Parses a spec file.
@@ -246,9 +250,7 @@ impl<'a> Parser<'a> {
                     span,
                     "no token starts with this character",
                 );
-                Err(self.fatal(if c == '^' {
-                    e.with_help("powers are not in the language (yet): write `x * x` for x squared, or `sqrt(...)` and `norm(...)` for distances")
-                } else if c.is_ascii() {
+                Err(self.fatal(if c.is_ascii() {
                     e
                 } else {
                     e.with_help("names are ASCII; operators have ASCII, word and a few Unicode spellings (grammar/tl.ebnf): retype the character")
