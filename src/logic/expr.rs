@@ -280,6 +280,25 @@ pub struct Predicate {
 }
 
 impl Predicate {
+    /// The vars the comparison reads, each once, in the order of their ids.
+    pub fn vars(&self) -> Vec<VarId> {
+        let mut out = Vec::new();
+        // iteratively: expressions may nest as deep as the nesting limit
+        let mut stack = vec![&self.lhs, &self.rhs];
+        while let Some(e) = stack.pop() {
+            match e {
+                Expr::Num(_) => {}
+                Expr::Var(v) => out.push(*v),
+                Expr::Neg(a) | Expr::Pow(a, _) => stack.push(a),
+                Expr::Binary(_, a, b) => stack.extend([&**a, &**b]),
+                Expr::Call(_, args) => stack.extend(args),
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Boolean verdict and (unbounded) robustness in a state: `e2 - e1` for `<` and `<=`,
     /// `e1 - e2` for `>` and `>=`.
     pub fn eval(&self, var: &impl Fn(VarId) -> f64) -> (bool, f64) {

@@ -107,11 +107,21 @@ impl<E: Env> Mdp<E> {
                 })
                 .collect()
         };
+        let mut pred_obs: Vec<Vec<usize>> = artifact
+            .preds
+            .iter()
+            .map(|p| p.vars().iter().map(|v| var_obs[v.index()]).collect())
+            .collect();
+        for reads in &mut pred_obs {
+            reads.sort_unstable();
+            reads.dedup();
+        }
         Ok(Mdp {
             progress,
             env,
             preds: artifact.preds.clone(),
             var_obs,
+            pred_obs,
             accepts: Bits::new(n),
             automata,
             values,

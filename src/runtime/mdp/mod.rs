@@ -146,6 +146,8 @@ pub struct Mdp<E: Env> {
     env: E,
     preds: Vec<Predicate>,
     var_obs: Vec<usize>,
+    /// By predicate, the observation components it reads (what guidance differentiates).
+    pred_obs: Vec<Vec<usize>>,
     tasks: Vec<TaskAutomaton>,
     /// Task ids, children before parents; the root is last.
     order: Vec<usize>,
@@ -349,10 +351,9 @@ impl<E: Env> Mdp<E> {
         let (pred, obs) = (&self.preds[p.index()], self.env.observation());
         let sign = if positive { 1.0 } else { -1.0 };
         const H: f64 = 1e-5;
-        for (j, g) in out[start + 1..].iter_mut().enumerate() {
-            if !self.var_obs.contains(&j) {
-                continue;
-            }
+        // only the components the literal reads: the others' differences are 0
+        for &j in &self.pred_obs[p.index()] {
+            let g = &mut out[start + 1 + j];
             let at = |d: f64| {
                 pred.eval(&|v| {
                     let k = self.var_obs[v.index()];
