@@ -52,7 +52,8 @@ def train_trace(tmp_path, flat: bool, reward: str) -> List[List[dict]]:
     tlc.compile(str(FIXTURES / "specs/grid.tl"), flat=flat).save(fsa)
     config = tmp_path / "run.toml"
     config.write_text(
-        f'seed = 3\neval_episodes = 1\n[mdp]\nreward = "{reward}"\n'
+        # w pinned to the Python side's default: the CLI's grid default is w = 0 since issue 29
+        f'seed = 3\neval_episodes = 1\n[mdp]\nreward = "{reward}"\nw = 0.2\n'
         "[q]\nupdates = 2500\nlog_every = 500\nepsilon_steps = 2500\n[plot]\ntrajectories = 1\n"
     )
     trace = tmp_path / "steps.jsonl"
