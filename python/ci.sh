@@ -21,4 +21,4 @@ VIRTUAL_ENV="$venv" "$venv/bin/maturin" develop --release --quiet
 # The stubs match the extension module, and the package type-checks against them.
 "$venv/bin/python" -m mypy.stubtest tlc._tlc
 "$venv/bin/python" -m mypy tlc --ignore-missing-imports --no-incremental
-TLC_BIN="${CARGO_TARGET_DIR:-$root/target}/release/tlc" "$venv/bin/python" -m pytest tests -q -p no:cacheprovider
+TLC_BIN="${CARGO_TARGET_DIR:-$root/target}/release/tlc" "$venv/bin/python" -m pytest tests -q -rs -p no:cacheprovider

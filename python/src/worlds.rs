@@ -105,6 +105,8 @@ type StepOut<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, Bound<'py, PyDi
 #[pyclass(module = "tlc._tlc")]
 pub(crate) struct GridMdp {
     core: Core<Grid>,
+    /// Each predicate's name and the cells where it holds (`cells[y * size + x]`).
+    regions: Vec<(String, Vec<bool>)>,
 }
 
 #[pymethods]
@@ -130,9 +132,10 @@ impl GridMdp {
         }
         let root = artifact.task_index(task)?;
         let s = settings(reward, gamma, w, rho_max, end_on_trap, horizon)?;
-        let (grid, _) = ok(grid_world(&artifact.inner, size))?;
+        let (grid, regions) = ok(grid_world(&artifact.inner, size))?;
         let mdp = ok(Mdp::new(grid, &artifact.inner, root, s))?;
-        Ok(GridMdp { core: Core::new(mdp, &artifact.inner, one_hot, false) })
+        let regions = regions.into_iter().map(|r| (r.name, r.cells)).collect();
+        Ok(GridMdp { core: Core::new(mdp, &artifact.inner, one_hot, false), regions })
     }
 
     /// Starts an episode (from `cell` when given, else a random start cell): (obs, info).
@@ -193,6 +196,18 @@ impl GridMdp {
     #[getter]
     fn cell(&self) -> (i64, i64) {
         self.core.mdp.env().cell()
+    }
+
+    /// The current automaton states (children first, the root last).
+    #[getter]
+    fn automaton_states(&self) -> Vec<u32> {
+        self.core.mdp.automaton_states().to_vec()
+    }
+
+    /// Each predicate's (name, cells), `cells[y * size + x]` whether it holds at (x, y),
+    /// evaluated once when the MDP was built.
+    fn regions(&self) -> Vec<(String, Vec<bool>)> {
+        self.regions.clone()
     }
 }
 
@@ -311,6 +326,25 @@ impl ParticleMdp {
     fn layout(&self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let env = self.core.mdp.env();
         (env.regions().to_vec(), env.sub_regions().to_vec())
+    }
+
+    /// The agent's position (px, py).
+    #[getter]
+    fn position(&self) -> (f64, f64) {
+        let [x, y] = self.core.mdp.env().position();
+        (x, y)
+    }
+
+    /// The sub-regions' radius (the spec's constant `th`, 0.1 without one).
+    #[getter]
+    fn th(&self) -> f64 {
+        self.core.mdp.env().th()
+    }
+
+    /// The current automaton states (children first, the root last).
+    #[getter]
+    fn automaton_states(&self) -> Vec<u32> {
+        self.core.mdp.automaton_states().to_vec()
     }
 }
 
