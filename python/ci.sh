@@ -20,5 +20,6 @@ VIRTUAL_ENV="$venv" "$venv/bin/maturin" develop --release --quiet
 (cd "$root" && cargo build --release --quiet -p tlc -p tlc-python --bins)
 # The stubs match the extension module, and the package type-checks against them.
 "$venv/bin/python" -m mypy.stubtest tlc._tlc
-"$venv/bin/python" -m mypy tlc --ignore-missing-imports --no-incremental
+# --strict: every function typed, no Any leaking out of a typed one (issue 27 row 9)
+"$venv/bin/python" -m mypy --strict -p tlc --no-incremental
 TLC_BIN="${CARGO_TARGET_DIR:-$root/target}/release/tlc" "$venv/bin/python" -m pytest tests -q -rs -p no:cacheprovider

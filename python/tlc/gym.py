@@ -11,10 +11,11 @@ environment stepped in Rust.
 
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import gymnasium
 import numpy as np
+import numpy.typing as npt
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -192,7 +193,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
         self._fast = not self._callable and not self._cast
         self._monitor = self._new_monitor()
 
-    def _new_monitor(self) -> Any:
+    def _new_monitor(self) -> _tlc.Monitor:
         kw: Dict[str, Any] = dict(self._settings)
         if self._horizon is not None:
             kw["horizon"] = int(self._horizon)
@@ -243,14 +244,16 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
             )
         return [values[v] for v in self._names]
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None):
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[Any, Dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
         new, accepted = self._hand_on(obs, info, self._monitor.reset)
         # the root may accept on s_0 already: the first step then ends the episode
         info["accepted_at_reset"] = accepted
         return new, info
 
-    def step(self, action: Any):
+    def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]:
         if self._float_actions and not np.isfinite(action).all():
             raise _tlc.UsageError(f"error: the action {action!r} is not finite")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
@@ -347,7 +350,7 @@ class ParticleVectorEnv(VectorEnv):
         *,
         seed: Union[int, Sequence[Optional[int]], None] = None,
         options: Optional[Dict[str, Any]] = None,
-    ):
+    ) -> Tuple[npt.NDArray[np.float32], Dict[str, Any]]:
         if seed is None:
             seeds: List[Optional[int]] = [None] * self.num_envs
         elif isinstance(seed, (int, np.integer)):
@@ -358,7 +361,15 @@ class ParticleVectorEnv(VectorEnv):
             super().reset(seed=int(seed))
         return self._vec.reset(seeds), {}
 
-    def step(self, actions: Any):
+    def step(
+        self, actions: Any
+    ) -> Tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        Dict[str, Any],
+    ]:
         a = actions
         if not (type(a) is np.ndarray and a.dtype in _FLOATS and a.shape == self._shape):
             a = np.asarray(a, dtype=np.float64)
