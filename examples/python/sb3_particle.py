@@ -4,7 +4,9 @@
 
 The config is the paper's Table 1 (tlc's PpoConfig defaults) plus guidance: the observation
 carries ρ of the reward's dense term and its gradient. Mapped onto SB3's PPO: 10 episodes of
-150 steps per iteration (n_steps = 1500 over 10 environments of 150), minibatch 64, 10 epochs,
+150 steps per iteration (n_steps = 150 in each of 10 environments), minibatch 60 (Table 1's 64
+does not divide the rollout of 1500 steps, and SB3 warns of the truncated last minibatch on
+every run; 60 makes 25 equal minibatches), 10 epochs,
 learning rate 1e-4, γ = λ = 0.98, clip 0.2, value coefficient 0.1, entropy coefficient 0.14,
 gradient norm 0.5, separate policy and value networks 300-200-100 with ReLU (tlc's networks;
 SB3's MlpPolicy defaults to tanh), integer automaton encoding, the paper's reward (γ 0.98). Reports success over 50 deterministic episodes.
@@ -51,7 +53,7 @@ def main() -> None:
         "MlpPolicy",
         envs,
         n_steps=150,
-        batch_size=64,
+        batch_size=60,  # divides n_steps * n_envs = 1500 (64 would leave a minibatch of 28)
         n_epochs=10,
         learning_rate=1e-4,
         gamma=0.98,

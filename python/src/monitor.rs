@@ -10,7 +10,7 @@ use tlc::runtime::env::Env;
 use tlc::runtime::mdp::observed::ObservedMdp;
 
 use crate::artifact::PyArtifact;
-use crate::errors::ok;
+use crate::errors::{ok, usage};
 use crate::mdp::{settings, Report};
 
 /// An observation from Python as f64 values: a float64 or float32 numpy array read in place,
@@ -53,6 +53,9 @@ pub(crate) struct Monitor {
     joined: Vec<f64>,
     /// The dense literals as Python strings, by predicate: (positive, negative).
     literals: Vec<(Py<PyString>, Py<PyString>)>,
+    /// Whether an episode was started: before the first reset (a new or unpickled wrapper)
+    /// the automata have read no s_0, and a step is refused.
+    started: bool,
 }
 
 impl Monitor {
@@ -136,6 +139,7 @@ impl Monitor {
             values: Vec::new(),
             joined: Vec::new(),
             literals,
+            started: false,
         })
     }
 
@@ -152,6 +156,7 @@ impl Monitor {
     ) -> PyResult<(Bound<'py, PyAny>, bool)> {
         read_values(obs, &mut self.values)?;
         let end = ok(self.inner.reset(&self.values))?;
+        self.started = true;
         info.set_item(intern!(py, "states"), self.inner.mdp().automaton_states())?;
         Ok((self.output(py, join)?, end.terminated))
     }
@@ -167,6 +172,13 @@ impl Monitor {
         info: &Bound<'py, PyDict>,
         join: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, f64, bool, bool)> {
+        if !self.started {
+            return Err(usage(
+                "step() before reset(): the automata have read no first observation; call \
+                 reset() first (an unpickled or copied wrapper must be reset too: its automata \
+                 start again, while the environment inside goes on from where it was)",
+            ));
+        }
         read_values(obs, &mut self.values)?;
         let t = ok(self.inner.step(&self.values, self.fail_on_non_finite))?;
         let mdp = self.inner.mdp();

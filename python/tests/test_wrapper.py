@@ -244,6 +244,36 @@ def test_wrapper_pickles_and_steps_the_same():
         assert ra[0].tolist() == rb[0].tolist() and ra[1:4] == rb[1:4] and ra[4] == rb[4]
 
 
+def test_unpickled_wrapper_refuses_step_before_reset():
+    """Issue 27 row 8: an unpickled wrapper's automata start again while the environment
+    inside goes on, so it must be reset; a step before that is refused, the inner env
+    untouched."""
+    import copy
+
+    art = tlc.compile(LINE_SPEC)
+    env = tlc.gym.TemporalLogicWrapper(Line(), art, variables={"p": 0})
+    with pytest.raises(tlc.UsageError, match=r"step\(\) before reset\(\)"):
+        env.step(2)
+    env.reset()
+    for action in [0, 0, 0]:
+        env.step(action)
+    for clone in [pickle.loads(pickle.dumps(env)), copy.deepcopy(env)]:
+        assert clone.env.unwrapped.p == -3.0, "the inner env goes on"
+        with pytest.raises(tlc.UsageError, match="unpickled or copied wrapper must be reset"):
+            clone.step(2)
+        assert clone.env.unwrapped.p == -3.0, "the refused step did not reach the inner env"
+        obs, _ = clone.reset()
+        assert obs[0] == 0.0
+        clone.step(2)
+    # the original goes on undisturbed
+    _, _, _, _, info = env.step(1)
+    assert info["states"] == info["states_before"]
+    # the monitor itself refuses too
+    monitor = tlc._tlc.Monitor(art, ["p", "c"])
+    with pytest.raises(tlc.UsageError, match="before reset"):
+        monitor.step(np.zeros(2), {})
+
+
 class Rising(gymnasium.Env):
     """x grows by 0.1 a step; from `nan_at` on, the observation is NaN (a simulator blow-up)."""
 

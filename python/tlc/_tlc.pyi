@@ -105,7 +105,28 @@ def compile(
     max_states: Optional[int] = None,
     name: Optional[str] = None,
 ) -> Artifact:
-    """Compiles a spec (text, or the path of a file) as ``tlc compile``."""
+    """Compiles a spec to an artifact (every task's minimal DFA), as ``tlc compile``.
+
+    ``spec`` is spec text (it holds at least one ``;``) or the path of a spec file (an
+    ``os.PathLike``, or a one-line ``str`` that names an existing file).
+
+    - ``flat``: also compile the root task's flat composition, one automaton over the
+      predicates whose states are those of the whole hierarchy, and make it the root (task
+      ``NAME.flat``), as ``tlc compile --flat``. Without it the root stays hierarchical: a task
+      that reads other tasks keeps one automaton per task.
+    - ``task``: the name of the root task (the one trained or checked by default), as
+      ``--task``; default ``main`` if the spec declares it, else the one task no other task reads.
+    - ``set``: overrides of the spec's constants (``const``), as ``--set``: a dict
+      ``{"th": 0.2}`` or a list of ``"NAME=VALUE"`` strings; a name that is not a const is a
+      ``UsageError``.
+    - ``max_states``: the bound on any automaton's states during the construction (default
+      100000), as ``--max-states``; beyond it a ``TooLargeError``.
+    - ``name``: the name of spec text in diagnostics and in the artifact's ``source_name``
+      (default ``<spec>``); a path names itself.
+
+    Errors: ``SpecError`` (the diagnostic, with ``line`` and ``column``), ``UsageError``,
+    ``TooLargeError``, ``FileNotFoundError`` for a missing path.
+    """
 
 def compile_formula(
     formula: str, *, max_states: Optional[int] = None, name: str = "<formula>"

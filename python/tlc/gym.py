@@ -69,6 +69,10 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
     ``tlc train --trace-rewards``. An environment whose observation is not a 1-D ``Box`` gets a
     ``Dict`` observation ``{"observation": ..., "automaton": ...}`` (callable ``variables``
     only).
+
+    The wrapper pickles with the environment inside it, but not its automata's run: an
+    unpickled (or new) wrapper refuses ``step`` with :class:`tlc.UsageError` until ``reset``,
+    since its automata start again while the environment inside would go on from where it was.
     """
 
     def __init__(
@@ -192,6 +196,8 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
         )
         self._fast = not self._callable and not self._cast
         self._monitor = self._new_monitor()
+        # whether the automata read this episode's first observation (reset)
+        self._started = False
 
     def _new_monitor(self) -> _tlc.Monitor:
         kw: Dict[str, Any] = dict(self._settings)
@@ -249,11 +255,18 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
     ) -> Tuple[Any, Dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
         new, accepted = self._hand_on(obs, info, self._monitor.reset)
+        self._started = True
         # the root may accept on s_0 already: the first step then ends the episode
         info["accepted_at_reset"] = accepted
         return new, info
 
     def step(self, action: Any) -> Tuple[Any, float, bool, bool, Dict[str, Any]]:
+        if not self._started:
+            raise _tlc.UsageError(
+                "error: step() before reset(): the automata have read no first observation; "
+                "call reset() first (an unpickled or copied wrapper must be reset too: its "
+                "automata start again, while the environment inside goes on from where it was)"
+            )
         if self._float_actions and not np.isfinite(action).all():
             raise _tlc.UsageError(f"error: the action {action!r} is not finite")
         obs, env_reward, terminated, truncated, info = self.env.step(action)
@@ -272,6 +285,7 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
     def __setstate__(self, state: Dict[str, Any]) -> None:
         self.__dict__.update(state)
         self._monitor = self._new_monitor()
+        self._started = False
 
 
 #: The action dtypes the Rust vector env reads as they are (any other is converted to float64).
