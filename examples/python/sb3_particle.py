@@ -1,6 +1,6 @@
 """Stable-Baselines3 PPO on tlc/Particle-v0 with the settings of configs/particle-guidance.toml.
 
-    examples/python/run.sh sb3_particle [--flat] [--iterations 100] [--seed 0]
+    examples/python/run.sh sb3_particle [--flat] [--iterations 100] [--seed 0] [--dummy]
 
 The config is the paper's Table 1 (tlc's PpoConfig defaults) plus guidance: the observation
 carries ρ of the reward's dense term and its gradient. Mapped onto SB3's PPO: 10 episodes of
@@ -10,6 +10,10 @@ every run; 60 makes 25 equal minibatches), 10 epochs,
 learning rate 1e-4, γ = λ = 0.98, clip 0.2, value coefficient 0.1, entropy coefficient 0.14,
 gradient norm 0.5, separate policy and value networks 300-200-100 with ReLU (tlc's networks;
 SB3's MlpPolicy defaults to tanh), integer automaton encoding, the paper's reward (γ 0.98). Reports success over 50 deterministic episodes.
+
+The 10 environments are ``tlc.sb3.make_vec_env``'s: SB3's VecEnv over the Rust vector env,
+all 10 stepped in one call; ``--dummy`` takes SB3's own ``make_vec_env`` (a DummyVecEnv of
+ParticleEnv, one Python call per environment and step) instead.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.env_util import make_vec_env
 
 import tlc.gym  # noqa: F401  (registers tlc/Particle-v0)
+import tlc.sb3
 from tlc.envs import ParticleEnv
 
 ENV_KW = dict(guidance=True, one_hot=False, reward="paper", gamma=0.98, horizon=150)
@@ -46,9 +51,14 @@ def main() -> None:
     ap.add_argument("--flat", action="store_true")
     ap.add_argument("--iterations", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--dummy", action="store_true", help="SB3's DummyVecEnv of ParticleEnv")
     args = ap.parse_args()
     t0 = time.time()
-    envs = make_vec_env(ParticleEnv, n_envs=10, seed=args.seed, env_kwargs=dict(flat=args.flat, **ENV_KW))
+    env_kwargs = dict(flat=args.flat, **ENV_KW)
+    if args.dummy:
+        envs = make_vec_env(ParticleEnv, n_envs=10, seed=args.seed, env_kwargs=env_kwargs)
+    else:
+        envs = tlc.sb3.make_vec_env("tlc/Particle-v0", n_envs=10, seed=args.seed, env_kwargs=env_kwargs)
     model = PPO(
         "MlpPolicy",
         envs,

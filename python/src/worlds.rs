@@ -101,6 +101,15 @@ impl<E: Env> Core<E> {
 
 type StepOut<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, Bound<'py, PyDict>);
 
+/// A vector step: (observations, rewards, terminated, truncated, success).
+type VecStep<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+);
+
 /// The grid world of the paper (SPEC 8.1) as an augmented MDP: the Rust half of `tlc/Grid-v0`.
 #[pyclass(module = "tlc._tlc")]
 pub(crate) struct GridMdp {
@@ -367,6 +376,108 @@ fn check_actions(shape: &[usize], n: usize) -> PyResult<()> {
     Ok(())
 }
 
+impl ParticleVec {
+    /// Reads `actions` (num_envs × 2, float32 or float64) into the buffer, refusing a wrong
+    /// shape, a value that is not finite, or a sub-environment never reset.
+    fn read_actions(&mut self, actions: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.envs.len();
+        // read once, under the GIL, into a buffer kept between steps
+        self.actions.clear();
+        if let Ok(a) = actions.cast::<PyArray2<f32>>() {
+            check_actions(a.shape(), n)?;
+            let a = a.readonly();
+            // as_slice is memory order, which is row order only for a C-contiguous array
+            match a.as_slice() {
+                Ok(s) if a.is_c_contiguous() => {
+                    self.actions.extend(s.iter().map(|&x| f64::from(x)))
+                }
+                _ => self.actions.extend(a.as_array().iter().map(|&x| f64::from(x))),
+            }
+        } else if let Ok(a) = actions.cast::<PyArray2<f64>>() {
+            check_actions(a.shape(), n)?;
+            let a = a.readonly();
+            match a.as_slice() {
+                Ok(s) if a.is_c_contiguous() => self.actions.extend_from_slice(s),
+                _ => self.actions.extend(a.as_array().iter().copied()),
+            }
+        } else {
+            return Err(usage("actions must be a float32 or float64 array of shape (num_envs, 2)"));
+        }
+        if let Some(i) = self.actions.iter().position(|x| !x.is_finite()) {
+            return Err(usage(format!(
+                "the action of sub-environment {} is not finite ({})",
+                i / 2,
+                self.actions[i]
+            )));
+        }
+        if let Some(i) = self.envs.iter().position(|e| !e.started) {
+            return Err(usage(format!(
+                "step() before reset(): sub-environment {i} has no episode; call reset() first"
+            )));
+        }
+        Ok(())
+    }
+
+    /// Steps every sub-environment on the buffered actions; with `last`, an episode that ends
+    /// is reset at once and its last observation written to its row of `last`.
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        mut last: Option<&mut [f32]>,
+    ) -> PyResult<VecStep<'py>> {
+        let n = self.envs.len();
+        let size = self.obs_size;
+        // The results are written in place into new arrays that nothing else sees yet.
+        let obs = PyArray2::<f32>::zeros(py, [n, size], false);
+        let rew = PyArray1::<f64>::zeros(py, n, false);
+        let (term, trunc, succ) = (
+            PyArray1::<bool>::zeros(py, n, false),
+            PyArray1::<bool>::zeros(py, n, false),
+            PyArray1::<bool>::zeros(py, n, false),
+        );
+        // SAFETY: the arrays were just created, are contiguous and are not shared with Python
+        // (nor with each other) until they are returned.
+        let (o, r, te, tr, su) = unsafe {
+            (
+                obs.as_slice_mut()?,
+                rew.as_slice_mut()?,
+                term.as_slice_mut()?,
+                trunc.as_slice_mut()?,
+                succ.as_slice_mut()?,
+            )
+        };
+        let (envs, a) = (&mut self.envs, &self.actions);
+        py.detach(|| {
+            for (i, (e, row)) in envs.iter_mut().zip(o.chunks_exact_mut(size)).enumerate() {
+                if e.done {
+                    e.mdp.reset(&mut e.rng);
+                    e.done = false;
+                    e.started = true;
+                } else {
+                    let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
+                    r[i] = t.reward;
+                    te[i] = t.end.terminated;
+                    tr[i] = t.end.truncated;
+                    su[i] = t.success;
+                    e.done = t.end.terminated || t.end.truncated;
+                    if let (true, Some(last)) = (e.done, last.as_deref_mut()) {
+                        let end = &mut last[i * size..(i + 1) * size];
+                        for (y, &x) in end.iter_mut().zip(e.observe()) {
+                            *y = x as f32;
+                        }
+                        e.mdp.reset(&mut e.rng);
+                        e.done = false;
+                    }
+                }
+                for (y, &x) in row.iter_mut().zip(e.observe()) {
+                    *y = x as f32;
+                }
+            }
+        });
+        Ok((obs, rew, term, trunc, succ))
+    }
+}
+
 #[pymethods]
 impl ParticleVec {
     #[new]
@@ -437,9 +548,23 @@ impl ParticleVec {
     }
 
     /// Steps every sub-environment on its row of `actions` (num_envs × 2, float32 or float64):
-    /// (observations, rewards, terminated, truncated, success).
-    #[allow(clippy::type_complexity)]
+    /// (observations, rewards, terminated, truncated, success). A sub-environment whose
+    /// episode ended at the last step is reset instead (next-step autoreset).
     fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: &Bound<'py, PyAny>,
+    ) -> PyResult<VecStep<'py>> {
+        self.read_actions(actions)?;
+        self.run(py, None)
+    }
+
+    /// As `step`, but a sub-environment whose episode ends is reset at once (same-step
+    /// autoreset, as Stable-Baselines3's vector environments do): its row of the
+    /// observations is the new episode's first, and its row of the sixth array the last
+    /// observation of the episode that ended (zeros for the other rows).
+    #[allow(clippy::type_complexity)]
+    fn step_same<'py>(
         &mut self,
         py: Python<'py>,
         actions: &Bound<'py, PyAny>,
@@ -449,83 +574,13 @@ impl ParticleVec {
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray2<f32>>,
     )> {
-        let n = self.envs.len();
-        // read once, under the GIL, into a buffer kept between steps
-        self.actions.clear();
-        if let Ok(a) = actions.cast::<PyArray2<f32>>() {
-            check_actions(a.shape(), n)?;
-            let a = a.readonly();
-            // as_slice is memory order, which is row order only for a C-contiguous array
-            match a.as_slice() {
-                Ok(s) if a.is_c_contiguous() => {
-                    self.actions.extend(s.iter().map(|&x| f64::from(x)))
-                }
-                _ => self.actions.extend(a.as_array().iter().map(|&x| f64::from(x))),
-            }
-        } else if let Ok(a) = actions.cast::<PyArray2<f64>>() {
-            check_actions(a.shape(), n)?;
-            let a = a.readonly();
-            match a.as_slice() {
-                Ok(s) if a.is_c_contiguous() => self.actions.extend_from_slice(s),
-                _ => self.actions.extend(a.as_array().iter().copied()),
-            }
-        } else {
-            return Err(usage("actions must be a float32 or float64 array of shape (num_envs, 2)"));
-        }
-        if let Some(i) = self.actions.iter().position(|x| !x.is_finite()) {
-            return Err(usage(format!(
-                "the action of sub-environment {} is not finite ({})",
-                i / 2,
-                self.actions[i]
-            )));
-        }
-        if let Some(i) = self.envs.iter().position(|e| !e.started) {
-            return Err(usage(format!(
-                "step() before reset(): sub-environment {i} has no episode; call reset() first"
-            )));
-        }
-        let size = self.obs_size;
-        // The results are written in place into new arrays that nothing else sees yet.
-        let obs = PyArray2::<f32>::zeros(py, [n, size], false);
-        let rew = PyArray1::<f64>::zeros(py, n, false);
-        let (term, trunc, succ) = (
-            PyArray1::<bool>::zeros(py, n, false),
-            PyArray1::<bool>::zeros(py, n, false),
-            PyArray1::<bool>::zeros(py, n, false),
-        );
-        // SAFETY: the arrays were just created, are contiguous and are not shared with Python
-        // (nor with each other) until they are returned.
-        let (o, r, te, tr, su) = unsafe {
-            (
-                obs.as_slice_mut()?,
-                rew.as_slice_mut()?,
-                term.as_slice_mut()?,
-                trunc.as_slice_mut()?,
-                succ.as_slice_mut()?,
-            )
-        };
-        let (envs, a) = (&mut self.envs, &self.actions);
-        py.detach(|| {
-            for (i, (e, row)) in envs.iter_mut().zip(o.chunks_exact_mut(size)).enumerate() {
-                if e.done {
-                    e.mdp.reset(&mut e.rng);
-                    e.done = false;
-                    e.started = true;
-                } else {
-                    let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
-                    r[i] = t.reward;
-                    te[i] = t.end.terminated;
-                    tr[i] = t.end.truncated;
-                    su[i] = t.success;
-                    e.done = t.end.terminated || t.end.truncated;
-                }
-                for (y, &x) in row.iter_mut().zip(e.observe()) {
-                    *y = x as f32;
-                }
-            }
-        });
-        Ok((obs, rew, term, trunc, succ))
+        self.read_actions(actions)?;
+        let last = PyArray2::<f32>::zeros(py, [self.envs.len(), self.obs_size], false);
+        // SAFETY: as in `run`: a new array, not seen by Python until it is returned.
+        let (obs, rew, term, trunc, succ) = self.run(py, Some(unsafe { last.as_slice_mut()? }))?;
+        Ok((obs, rew, term, trunc, succ, last))
     }
 
     /// The number of sub-environments.

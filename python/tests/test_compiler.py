@@ -268,3 +268,11 @@ def test_equiv_counterexample_is_shortest_as_the_cli(tmp_path):
     out = run_cli(["equiv", str(pa), str(pb)], ok_codes=(1,)).stdout
     assert len([l for l in out.splitlines() if l.startswith("step ")]) == len(r.counterexample)
     assert r.accepted_by == "b"
+
+
+def test_compile_doc_explains_every_argument():
+    """Issue 27 row 11: help(tlc.compile) says what each keyword does."""
+    doc = tlc.compile.__doc__ or ""
+    for arg in ["spec", "flat", "task", "set", "max_states", "name"]:
+        assert f"`{arg}`" in doc, arg
+    assert "--flat" in doc and "NAME=VALUE" in doc and "TooLargeError" in doc

@@ -306,6 +306,18 @@ class ParticleVec:
         npt.NDArray[np.bool_],
         npt.NDArray[np.bool_],
     ]: ...
+    def step_same(
+        self, actions: Union[npt.NDArray[np.float32], npt.NDArray[np.float64]]
+    ) -> Tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.float32],
+    ]:
+        """As ``step`` with same-step autoreset: an episode that ends is reset at once; the
+        sixth array holds, in its row, the last observation of that episode."""
     @property
     def num_envs(self) -> int: ...
     @property
