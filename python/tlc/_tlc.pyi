@@ -105,7 +105,28 @@ def compile(
     max_states: Optional[int] = None,
     name: Optional[str] = None,
 ) -> Artifact:
-    """Compiles a spec (text, or the path of a file) as ``tlc compile``."""
+    """Compiles a spec to an artifact (every task's minimal DFA), as ``tlc compile``.
+
+    ``spec`` is spec text (it holds at least one ``;``) or the path of a spec file (an
+    ``os.PathLike``, or a one-line ``str`` that names an existing file).
+
+    - ``flat``: also compile the root task's flat composition, one automaton over the
+      predicates whose states are those of the whole hierarchy, and make it the root (task
+      ``NAME.flat``), as ``tlc compile --flat``. Without it the root stays hierarchical: a task
+      that reads other tasks keeps one automaton per task.
+    - ``task``: the name of the root task (the one trained or checked by default), as
+      ``--task``; default ``main`` if the spec declares it, else the one task no other task reads.
+    - ``set``: overrides of the spec's constants (``const``), as ``--set``: a dict
+      ``{"th": 0.2}`` or a list of ``"NAME=VALUE"`` strings; a name that is not a const is a
+      ``UsageError``.
+    - ``max_states``: the bound on any automaton's states during the construction (default
+      100000), as ``--max-states``; beyond it a ``TooLargeError``.
+    - ``name``: the name of spec text in diagnostics and in the artifact's ``source_name``
+      (default ``<spec>``); a path names itself.
+
+    Errors: ``SpecError`` (the diagnostic, with ``line`` and ``column``), ``UsageError``,
+    ``TooLargeError``, ``FileNotFoundError`` for a missing path.
+    """
 
 def compile_formula(
     formula: str, *, max_states: Optional[int] = None, name: str = "<formula>"
@@ -215,6 +236,10 @@ class GridMdp:
     def size(self) -> int: ...
     @property
     def cell(self) -> Tuple[int, int]: ...
+    @property
+    def automaton_states(self) -> List[int]: ...
+    def regions(self) -> List[Tuple[str, List[bool]]]:
+        """Each predicate's (name, cells), ``cells[y * size + x]`` whether it holds at (x, y)."""
 
 @final
 class ParticleMdp:
@@ -245,6 +270,12 @@ class ParticleMdp:
     @property
     def task_names(self) -> List[str]: ...
     def layout(self) -> Tuple[List[List[float]], List[List[float]]]: ...
+    @property
+    def position(self) -> Tuple[float, float]: ...
+    @property
+    def th(self) -> float: ...
+    @property
+    def automaton_states(self) -> List[int]: ...
 
 @final
 class ParticleVec:
@@ -275,6 +306,18 @@ class ParticleVec:
         npt.NDArray[np.bool_],
         npt.NDArray[np.bool_],
     ]: ...
+    def step_same(
+        self, actions: Union[npt.NDArray[np.float32], npt.NDArray[np.float64]]
+    ) -> Tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.float32],
+    ]:
+        """As ``step`` with same-step autoreset: an episode that ends is reset at once; the
+        sixth array holds, in its row, the last observation of that episode."""
     @property
     def num_envs(self) -> int: ...
     @property
