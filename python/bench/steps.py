@@ -4,6 +4,7 @@
 
 Prints one table: tlc/Particle-v0 as a single env, as a gymnasium SyncVectorEnv of 16 copies,
 as tlc's Rust vector env of 16 (and of 256, whose cost per sub-step approaches the Rust step's own),
+the first and the third again with guidance,
 and the µs per step of a bare Python environment, the same with an identity gymnasium.Wrapper,
 and with TemporalLogicWrapper (the difference is the wrapper's overhead). Every environment is
 warmed up for WARMUP steps first, and each rate is the best of REPEATS runs. The action is constant (the particle ends at a wall), so
@@ -117,6 +118,10 @@ def main() -> None:
     rows.append(("tlc Rust vector env, 16", rate_vector(rust16, max(s // 4, 500))))
     rust256 = tlc.gym.make_vec("tlc/Particle-v0", num_envs=256)
     rows.append(("tlc Rust vector env, 256", rate_vector(rust256, max(s // 64, 100))))
+    sync_g = SyncVectorEnv([lambda: ParticleEnv(guidance=True) for _ in range(16)])
+    rows.append(("SyncVectorEnv of 16, guidance", rate_vector(sync_g, max(s // 16, 200))))
+    rust16_g = tlc.gym.make_vec("tlc/Particle-v0", num_envs=16, guidance=True)
+    rows.append(("tlc Rust vector env, 16, guidance", rate_vector(rust16_g, max(s // 4, 500))))
     print(f"# {platform.python_implementation()} {platform.python_version()}, "
           f"gymnasium {gymnasium.__version__}, numpy {np.__version__}, tlc {tlc.__version__}")
     print(f"{'environment':44} {'steps/s':>12}")
@@ -124,6 +129,7 @@ def main() -> None:
         print(f"{name:44} {r:12,.0f}")
     ratio = rows[2][1] / rows[1][1]
     print(f"{'Rust vector env 16 / SyncVectorEnv 16':44} {ratio:11.1f}x")
+    print(f"{'the same, guidance':44} {rows[5][1] / rows[4][1]:11.1f}x")
     print(f"{'per sub-step of the 256 env (≈ the Rust step)':44} {1e6 / rows[3][1]:9.2f} µs")
     print()
     art = tlc.compile(WALK_SPEC)
