@@ -197,3 +197,65 @@ def test_async_vector_env_runs_tlc_envs_in_subprocesses():
         assert obs.shape == (2, env.single_observation_space.shape[0])
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("horizon", [150, 4])
+def test_same_step_autoreset_equals_sync_vector_env(horizon):
+    """Issue 27, rows 4 and 5: SAME_STEP autoreset, with `final_obs` and `final_info` as
+    Gymnasium 1.x defines them, step for step as SyncVectorEnv's over 1000 steps."""
+    n = 4
+    same = AutoresetMode.SAME_STEP
+    rust = tlc.gym.make_vec(
+        "tlc/Particle-v0", num_envs=n, horizon=horizon, vector_kwargs={"autoreset_mode": same}
+    )
+    sync = SyncVectorEnv([lambda: ParticleEnv(horizon=horizon) for _ in range(n)], autoreset_mode=same)
+    assert rust.metadata["autoreset_mode"] == same
+    assert np.array_equal(rust.reset(seed=5)[0], sync.reset(seed=5)[0])
+    rng = np.random.default_rng(1)
+    ended = 0
+    for _ in range(1000):
+        actions = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        r1, r2 = rust.step(actions), sync.step(actions)
+        for x, y in zip(r1[:4], r2[:4]):
+            assert np.array_equal(x, y)
+        done = r1[2] | r1[3]
+        i1, i2 = r1[4], r2[4]
+        assert ("success" in i1) == ("success" in i2)
+        if "success" in i1:
+            assert np.array_equal(i1["_success"], i2["_success"])
+            assert np.array_equal(i1["success"][~done], i2["success"][~done])
+        if done.any():
+            ended += int(done.sum())
+            assert np.array_equal(i1["_final_obs"], i2["_final_obs"])
+            assert np.array_equal(i1["_final_info"], i2["_final_info"])
+            for i in np.flatnonzero(done):
+                assert np.array_equal(i1["final_obs"][i], i2["final_obs"][i])
+                assert i1["final_info"]["success"][i] == i2["final_info"]["success"][i]
+        else:
+            assert "final_obs" not in i1 and "final_obs" not in i2
+    assert ended >= n
+
+
+def test_gymnasium_make_vec_reaches_the_rust_vector_env():
+    """Issue 27, row 4: gymnasium.make_vec gave a SyncVectorEnv; tlc.gym.make_vec refused
+    vectorization_mode= and vector_kwargs=."""
+    for env in [
+        gymnasium.make_vec("tlc/Particle-v0", num_envs=3),
+        gymnasium.make_vec("tlc/Particle-v0", num_envs=3, vectorization_mode="vector_entry_point"),
+        tlc.gym.make_vec("tlc/Particle-v0", 3, vectorization_mode="vector_entry_point"),
+    ]:
+        assert isinstance(env, tlc.gym.ParticleVectorEnv) and env.num_envs == 3
+    sync = tlc.gym.make_vec("tlc/Particle-v0", 3, vectorization_mode="sync")
+    assert isinstance(sync, SyncVectorEnv)
+    fast = gymnasium.make_vec("tlc/Particle-v0", num_envs=3, guidance=True)
+    assert np.array_equal(fast.reset(seed=2)[0], sync_of(3, guidance=True).reset(seed=2)[0])
+    with pytest.raises(tlc.UsageError, match="num_envs"):
+        tlc.gym.make_vec("tlc/Particle-v0", num_envs=-1)
+    with pytest.raises(tlc.UsageError, match="autoreset_mode"):
+        tlc.gym.make_vec("tlc/Particle-v0", 2, vector_kwargs={"autoreset_mode": "disabled"})
+    with pytest.raises(tlc.UsageError, match="copy"):
+        tlc.gym.make_vec("tlc/Particle-v0", 2, vector_kwargs={"copy": False})
+
+
+def sync_of(n, **kwargs):
+    return SyncVectorEnv([lambda: ParticleEnv(**kwargs) for _ in range(n)])

@@ -161,9 +161,15 @@ def _register() -> None:
         import gymnasium
     except ImportError:  # gymnasium is a dependency, but the compiler works without it
         return
-    for name, entry in (("tlc/Grid-v0", "tlc.envs:GridEnv"), ("tlc/Particle-v0", "tlc.envs:ParticleEnv")):
-        if name not in gymnasium.registry:
-            gymnasium.register(id=name, entry_point=entry)
+    if "tlc/Grid-v0" not in gymnasium.registry:
+        gymnasium.register(id="tlc/Grid-v0", entry_point="tlc.envs:GridEnv")
+    if "tlc/Particle-v0" not in gymnasium.registry:
+        # gymnasium.make_vec reaches the Rust vector env (vectorization_mode="sync" the copies)
+        gymnasium.register(
+            id="tlc/Particle-v0",
+            entry_point="tlc.envs:ParticleEnv",
+            vector_entry_point="tlc.gym:ParticleVectorEnv",
+        )
 
 
 _register()

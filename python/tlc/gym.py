@@ -298,7 +298,14 @@ class ParticleVectorEnv(VectorEnv):
 
     Autoreset follows Gymnasium 1.x's default, ``AutoresetMode.NEXT_STEP``: the step after a
     sub-environment's episode ends (terminated or truncated) resets it, ignores its action, and
-    returns its first observation with reward 0, terminated and truncated False.
+    returns its first observation with reward 0, terminated and truncated False. With
+    ``autoreset_mode=AutoresetMode.SAME_STEP`` an ended sub-environment is reset in the step
+    that ends it: that step returns the new episode's first observation, and ``infos`` hold the
+    last one in ``final_obs`` and the ended episode's ``success`` in ``final_info`` (with their
+    masks ``_final_obs``, ``_final_info``), the ended sub-environment's own entry being its
+    reset's (no ``success``), as Gymnasium 1.x's ``SyncVectorEnv`` gives them.
+    ``gymnasium.make_vec("tlc/Particle-v0", ...)`` builds this env (the id's vector entry
+    point); ``vectorization_mode="sync"`` gives Gymnasium's copies of ``ParticleEnv``.
     ``reset(seed=s)`` seeds sub-environment i with ``s + i`` (as ``SyncVectorEnv`` does), so
     its episodes are those of ``ParticleEnv`` reset with ``seed=s + i``. ``infos`` holds
     ``success`` (the root accepted at this step). Keyword arguments are ``ParticleEnv``'s.
@@ -324,6 +331,7 @@ class ParticleVectorEnv(VectorEnv):
         one_hot: bool = True,
         guidance: bool = False,
         render_mode: Optional[str] = None,
+        autoreset_mode: Union[AutoresetMode, str] = AutoresetMode.NEXT_STEP,
     ) -> None:
         kwargs = dict(locals())
         kwargs.pop("self")
@@ -331,6 +339,17 @@ class ParticleVectorEnv(VectorEnv):
         self._kwargs = kwargs
         if not isinstance(num_envs, (int, np.integer)) or int(num_envs) < 1:
             raise _tlc.UsageError(f"error: num_envs={num_envs!r}: it must be a positive integer")
+        try:
+            mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            mode = None
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+            raise _tlc.UsageError(
+                f"error: autoreset_mode={autoreset_mode!r}: the particle vector env offers"
+                " NEXT_STEP and SAME_STEP"
+            )
+        self._same_step = mode is AutoresetMode.SAME_STEP
+        self.metadata = {**type(self).metadata, "autoreset_mode": mode}
         art = resolve_artifact(
             spec, artifact, flat=flat, set=set, default=_tlc.PARTICLE_SPEC, default_name="particle.tl"
         )
@@ -392,8 +411,25 @@ class ParticleVectorEnv(VectorEnv):
                     f"error: actions of shape {a.shape}, where the {self.num_envs} particle"
                     f" worlds take {self._shape}"
                 )
-        obs, rewards, terminated, truncated, success = self._vec.step(a)
-        return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
+        if not self._same_step:
+            obs, rewards, terminated, truncated, success = self._vec.step(a)
+            return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
+        obs, rewards, terminated, truncated, success, last = self._vec.step_same(a)
+        ended = terminated | truncated
+        # as SyncVectorEnv: an ended sub-environment's info is its reset's (no `success`), the
+        # ended step's is in final_info
+        going = ~ended
+        infos: Dict[str, Any] = {}
+        if going.any():
+            infos["success"], infos["_success"] = success & going, going
+        if ended.any():
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(ended):
+                final_obs[i] = last[i]
+            infos["final_obs"], infos["_final_obs"] = final_obs, ended
+            infos["final_info"] = {"success": success & ended, "_success": ended}
+            infos["_final_info"] = ended
+        return obs, rewards, terminated, truncated, infos
 
     @property
     def automaton_sizes(self) -> List[int]:
@@ -407,10 +443,37 @@ class ParticleVectorEnv(VectorEnv):
         self.__init__(**state["kwargs"])  # type: ignore[misc]
 
 
-def make_vec(env_id: str, num_envs: int = 1, **kwargs: Any) -> VectorEnv:
+def make_vec(
+    env_id: str,
+    num_envs: int = 1,
+    vectorization_mode: Optional[str] = None,
+    vector_kwargs: Optional[Dict[str, Any]] = None,
+    **kwargs: Any,
+) -> VectorEnv:
     """A vector environment: ``tlc/Particle-v0`` as a :class:`ParticleVectorEnv` (stepped in
-    Rust); any other id through ``gymnasium.make_vec`` (its ``vectorization_mode`` and
-    ``vector_kwargs`` apply)."""
-    if env_id in ("tlc/Particle-v0", "Particle-v0"):
-        return ParticleVectorEnv(num_envs, **kwargs)
-    return gymnasium.make_vec(env_id, num_envs=num_envs, **kwargs)
+    Rust; ``vectorization_mode`` unset or ``"vector_entry_point"``, ``vector_kwargs`` may set
+    ``autoreset_mode``), and any other id or mode through ``gymnasium.make_vec``, as
+    ``gymnasium.make_vec("tlc/Particle-v0", ...)`` itself does (the Rust env is the id's
+    vector entry point)."""
+    rust = env_id in ("tlc/Particle-v0", "Particle-v0") and vectorization_mode in (
+        None,
+        "vector_entry_point",
+    )
+    if rust:
+        extra = dict(vector_kwargs or {})
+        mode = extra.pop("autoreset_mode", AutoresetMode.NEXT_STEP)
+        if extra:
+            raise _tlc.UsageError(
+                f"error: vector_kwargs {sorted(extra)}: the particle vector env takes"
+                " autoreset_mode only"
+            )
+        return ParticleVectorEnv(num_envs, autoreset_mode=mode, **kwargs)
+    if env_id == "Particle-v0":
+        env_id = "tlc/Particle-v0"
+    return gymnasium.make_vec(
+        env_id,
+        num_envs=num_envs,
+        vectorization_mode=vectorization_mode,
+        vector_kwargs=vector_kwargs,
+        **kwargs,
+    )

@@ -94,6 +94,13 @@ def _vec_env_class() -> type:
             if not (isinstance(a, np.ndarray) and a.dtype in (np.float32, np.float64)):
                 a = np.asarray(a, dtype=np.float64)
             if a.shape != (self.num_envs, 2):
+                # one env's action unbatched is read as a batch of one; any other shape is a
+                # mistake, not reshaped (issue 26 row 4)
+                if not (self.num_envs == 1 and a.shape == (2,)):
+                    raise _tlc.UsageError(
+                        f"error: actions of shape {a.shape}, where the {self.num_envs} particle"
+                        f" worlds take ({self.num_envs}, 2)"
+                    )
                 a = a.reshape(self.num_envs, 2)
             obs, rewards, terminated, truncated, success, last = self._vec.step_same(a)
             self._returns += rewards
