@@ -33,6 +33,7 @@ fn a_small_study_runs_end_to_end_and_resumes() {
     let suite = format!(
         "seeds = [0, 1]\n[[tasks]]\nname = \"paper\"\nspec = \"{root}/fixtures/specs/grid.tl\"\n\
          [[tasks]]\nname = \"avoid\"\nspec = \"{root}/fixtures/specs/avoid.tl\"\nvariants = [\"flat\"]\n\
+         [[tasks]]\nname = \"particle\"\nspec = \"{root}/fixtures/specs/particle.tl\"\nvariants = [\"hierarchical\"]\nworld = \"particle\"\n\
          [[settings]]\nname = \"q\"\nlearner = \"q\"\nconfig = \"q.toml\"\n\
          [[settings]]\nname = \"ppo\"\nlearner = \"ppo\"\nconfig = \"ppo.toml\"\n"
     );
@@ -43,8 +44,11 @@ fn a_small_study_runs_end_to_end_and_resumes() {
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
-    // (paper: hierarchical and flat; avoid: flat) × 2 settings
-    assert_eq!(results.as_array().unwrap().len(), 3 * 2);
+    // (paper: hierarchical and flat; avoid: flat) × 2 settings, and the particle task's PPO
+    // settings (Q-learning runs on the grid only)
+    assert_eq!(results.as_array().unwrap().len(), 3 * 2 + 1);
+    assert!(out.join("runs/particle-hierarchical-ppo-seed1/summary.json").exists());
+    assert!(!out.join("runs/particle-hierarchical-q-seed0").exists());
     for row in results.as_array().unwrap() {
         assert_eq!(row["runs"].as_array().unwrap().len(), 2, "{row}");
         let (lo, hi) = (
@@ -60,7 +64,7 @@ fn a_small_study_runs_end_to_end_and_resumes() {
         md.lines().filter(|l| l.starts_with("| paper ") || l.starts_with("| avoid ")).count(),
         6
     );
-    for figure in ["paper.png", "avoid.png"] {
+    for figure in ["paper.png", "avoid.png", "particle.png"] {
         assert!(std::fs::read(out.join(figure)).unwrap().starts_with(b"\x89PNG"), "{figure}");
     }
     // a second run reads the runs back: nothing is trained again
@@ -70,6 +74,16 @@ fn a_small_study_runs_end_to_end_and_resumes() {
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::metadata(&metrics).unwrap().modified().unwrap(), before);
     assert_eq!(std::fs::read_to_string(out.join("results.md")).unwrap(), md);
+    // a settings file edited since: its runs are trained again, the others read back
+    let ppo_metrics = out.join("runs/paper-flat-ppo-seed1/metrics.csv");
+    let ppo_before = std::fs::metadata(&ppo_metrics).unwrap().modified().unwrap();
+    let q = std::fs::read_to_string(dir.join("q.toml")).unwrap();
+    std::fs::write(dir.join("q.toml"), q.replace("updates = 4000", "updates = 5000")).unwrap();
+    let o = tlc(&["study", suite.to_str().unwrap(), "--out", &out_s]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let config = std::fs::read_to_string(out.join("runs/paper-flat-q-seed1/config.toml")).unwrap();
+    assert!(config.contains("updates = 5000"), "{config}");
+    assert_eq!(std::fs::metadata(&ppo_metrics).unwrap().modified().unwrap(), ppo_before);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -27,7 +27,8 @@ use crate::runtime::mdp::Mdp;
 use crate::span::Source;
 
 /// The worlds PPO runs in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum World {
     /// The grid of SPEC 8.1 (9×9, five actions: a categorical policy).
     Grid,

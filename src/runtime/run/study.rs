@@ -12,11 +12,15 @@
 //! name = "paper"
 //! spec = "../fixtures/specs/grid.tl"
 //! variants = ["hierarchical", "flat"]   # the default
+//! world = "grid"                         # or "particle" (PPO settings only)
 //! [[settings]]
 //! name = "shortest"
 //! learner = "q"                          # or "ppo"
 //! config = "../configs/grid-shortest.toml"
 //! ```
+//!
+//! Q-learning settings run on the grid's tasks only (the particle world has no finite state
+//! set): a suite may mix both worlds, and a particle task gets its PPO settings' rows.
 //!
 //! The study writes `results.json`, `results.md` (one row per task × variant × settings) and a
 //! figure per task (`TASK.png`: episode length and training success against environment steps,
@@ -43,7 +47,7 @@ use crate::span::Source;
 pub struct Suite {
     /// The seeds every task × variant × settings is trained with.
     pub seeds: Vec<u64>,
-    /// The tasks (all on the grid).
+    /// The tasks.
     pub tasks: Vec<TaskEntry>,
     /// The learners and their configs.
     pub settings: Vec<SettingsEntry>,
@@ -60,6 +64,13 @@ pub struct TaskEntry {
     /// `hierarchical` (the spec's tasks as they are) and/or `flat` (the flat composition).
     #[serde(default = "both_variants")]
     pub variants: Vec<Variant>,
+    /// The world it is trained in: `grid` (the default) or `particle`.
+    #[serde(default = "grid_world")]
+    pub world: World,
+}
+
+fn grid_world() -> World {
+    World::Grid
 }
 
 fn both_variants() -> Vec<Variant> {
@@ -95,6 +106,13 @@ pub struct SettingsEntry {
     pub learner: Learner,
     /// A run config for that learner (`tlc train --config`); none: the defaults.
     pub config: Option<String>,
+}
+
+impl SettingsEntry {
+    /// Whether these settings train `task`: Q-learning needs the grid's finite state set.
+    fn runs_on(&self, task: &TaskEntry) -> bool {
+        self.learner == Learner::Ppo || task.world == World::Grid
+    }
 }
 
 /// The learners a study trains.
@@ -224,8 +242,8 @@ impl Job<'_> {
                 let mut now = self.grid.expect("read for q").clone();
                 now.seed = self.seed;
                 // a run saves the horizon it used; the config may leave it to the world
-                now.mdp.horizon = now.mdp.horizon.or(Some(World::Grid.horizon()));
-                saved.mdp.horizon = saved.mdp.horizon.or(Some(World::Grid.horizon()));
+                now.mdp.horizon = now.mdp.horizon.or(Some(self.task.world.horizon()));
+                saved.mdp.horizon = saved.mdp.horizon.or(Some(self.task.world.horizon()));
                 saved == now
             }
             Learner::Ppo => {
@@ -233,7 +251,7 @@ impl Job<'_> {
                 let mut now = self.ppo.expect("read for ppo").clone();
                 now.seed = self.seed;
                 now.threads = 1;
-                let h = now.horizon.take().unwrap_or(World::Grid.horizon());
+                let h = now.horizon.take().unwrap_or(self.task.world.horizon());
                 now.mdp.horizon.get_or_insert(h);
                 saved == now
             }
@@ -257,7 +275,8 @@ impl Job<'_> {
                     config.seed = self.seed;
                     // the study runs in parallel already; results do not depend on threads
                     config.threads = 1;
-                    train_ppo(World::Grid, &config, self.artifact, root, &dir, false, &mut |_| {})?;
+                    let world = self.task.world;
+                    train_ppo(world, &config, self.artifact, root, &dir, false, &mut |_| {})?;
                 }
             }
         }
@@ -371,6 +390,9 @@ pub fn run_study(
                 .expect("compiled")
                 .1;
             for (s, (grid, ppo)) in suite.settings.iter().zip(&configs) {
+                if !s.runs_on(task) {
+                    continue;
+                }
                 for &seed in &suite.seeds {
                     jobs.push(Job {
                         task,
@@ -447,7 +469,7 @@ pub fn run_study(
     for task in &suite.tasks {
         let mut curves = Vec::new();
         for &variant in &task.variants {
-            for s in &suite.settings {
+            for s in suite.settings.iter().filter(|s| s.runs_on(task)) {
                 let seeds: Vec<plot::Curve> = jobs
                     .iter()
                     .filter(|j| {
