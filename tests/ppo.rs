@@ -284,6 +284,18 @@ fn the_paper_configs_are_the_papers_and_the_shortest_the_grid_defaults() {
     assert_eq!(c.mdp.horizon, Some(150));
     c.mdp.horizon = None;
     assert_eq!(c, PpoConfig::default());
+    // read over the particle world's defaults (guidance on), the paper's file is still the paper's
+    use tlc::runtime::run::ppo::World;
+    let mut over =
+        PpoConfig::from_toml_over("paper-particle.toml", &text, &World::Particle.ppo_defaults())
+            .unwrap();
+    over.mdp.horizon = None;
+    assert_eq!(over, PpoConfig::default());
+    // the particle world's defaults are configs/particle-guidance.toml; the grid's the paper's
+    let text = std::fs::read_to_string("configs/particle-guidance.toml").unwrap();
+    let g = PpoConfig::from_toml("configs/particle-guidance.toml", &text).unwrap();
+    assert_eq!(g, World::Particle.ppo_defaults());
+    assert_eq!(World::Grid.ppo_defaults(), PpoConfig::default());
     let text = std::fs::read_to_string("configs/paper-grid.toml").unwrap();
     let mut g =
         tlc::runtime::run::grid::GridConfig::from_toml("configs/paper-grid.toml", &text).unwrap();

@@ -48,7 +48,8 @@ fn runs() -> Vec<Run> {
         }
     }
     let small = "seed = 5\niterations = 3\nepisodes_per_iteration = 4\neval_episodes = 4\nthreads = 2\npolicy_hidden = [32, 16]\nvalue_hidden = [32, 16]\nminibatch = 64\nepochs = 3\n";
-    for (config, extra) in [("paper", ""), ("guidance", "guidance = true\n")] {
+    // guidance spelled out: the particle world's default has it on since issue 29
+    for (config, extra) in [("paper", "guidance = false\n"), ("guidance", "guidance = true\n")] {
         for (variant, spec) in [("flat", "particle_flat.tl"), ("hier", "particle.tl")] {
             runs.push(Run {
                 name: format!("particle-ppo-{variant}-{config}"),

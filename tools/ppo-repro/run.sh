@@ -9,7 +9,8 @@
 # OUT_DIR/learning_curves.png (both variants, pooled over the seeds: the paper's Figure 7).
 set -euo pipefail
 out=${1:?usage: run.sh OUT_DIR [CONFIG.toml] [SEEDS...]}
-config=${2:-}
+# no config: the paper's (the particle world's defaults add guidance since issue 29)
+config=${2:-configs/paper-particle.toml}
 shift $(( $# >= 2 ? 2 : $# ))
 seeds=("$@")
 [ ${#seeds[@]} -eq 0 ] && seeds=(1 2 3)

@@ -167,7 +167,8 @@ pub struct TrainArgs {
     #[arg(long, value_enum, visible_alias = "algo")]
     pub learner: Option<LearnerArg>,
 
-    /// A TOML config; every field defaults to the paper's value.
+    /// A TOML config; a field it leaves out has the world's default (README: the grid's from the
+    /// grid study, PPO's Table 1, with guidance in the particle world).
     #[arg(long, value_name = "FILE")]
     pub config: Option<String>,
 

@@ -45,6 +45,19 @@ impl World {
         }
     }
 
+    /// What `tlc train --learner ppo` in this world uses where its config is silent: the
+    /// paper's Table 1 ([`PpoConfig::default`]) on the grid, and Table 1 with `guidance` in
+    /// the particle world, where the particle study (`studies/particle.toml`,
+    /// `docs/study-particle`) found the paper's settings at 0.00 success hierarchical and flat
+    /// and guidance at 1.00 and 0.99 over 5 seeds (issue 29). `configs/paper-particle.toml`
+    /// keeps the paper's.
+    pub fn ppo_defaults(self) -> PpoConfig {
+        match self {
+            World::Grid => PpoConfig::default(),
+            World::Particle => PpoConfig { guidance: true, ..PpoConfig::default() },
+        }
+    }
+
     /// The horizon when `[mdp] horizon` is unset (SPEC 8).
     pub fn horizon(self) -> usize {
         match self {

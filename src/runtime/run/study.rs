@@ -373,11 +373,17 @@ pub fn run_study(
             Some(c) => Some((base.join(c).display().to_string(), read(&base.join(c))?)),
             None => None,
         };
+        // PPO's config by world: what a file leaves out is the world's default
+        let ppo_in = |world: World| -> Result<PpoConfig> {
+            match &text {
+                Some((n, t)) => PpoConfig::from_toml_over(n, t, &world.ppo_defaults()),
+                None => Ok(world.ppo_defaults()),
+            }
+        };
         let (grid, ppo) = match (s.learner, &text) {
             (Learner::Q, Some((n, t))) => (Some(GridConfig::from_toml(n, t)?), None),
             (Learner::Q, None) => (Some(GridConfig::default()), None),
-            (Learner::Ppo, Some((n, t))) => (None, Some(PpoConfig::from_toml(n, t)?)),
-            (Learner::Ppo, None) => (None, Some(PpoConfig::default())),
+            (Learner::Ppo, _) => (None, Some([ppo_in(World::Grid)?, ppo_in(World::Particle)?])),
         };
         configs.push((grid, ppo));
     }
@@ -401,7 +407,10 @@ pub fn run_study(
                         seed,
                         artifact,
                         grid: grid.as_ref(),
-                        ppo: ppo.as_ref(),
+                        ppo: ppo.as_ref().map(|[g, p]| match task.world {
+                            World::Grid => g,
+                            World::Particle => p,
+                        }),
                     });
                 }
             }

@@ -93,7 +93,7 @@ fn ppo_run(args: &TrainArgs, world: World) -> Result<Outcome> {
     // its own config too
     let read_config = |path: &str| -> Result<PpoConfig> {
         let source = read_source(path)?;
-        PpoConfig::from_toml(source.name(), source.text())
+        PpoConfig::from_toml_over(source.name(), source.text(), &world.ppo_defaults())
     };
     let from_checkpoint = args.resume && args.fsa.is_none() && out.join("checkpoint.json").exists();
     let (config, art, root) = if from_checkpoint {
@@ -133,7 +133,7 @@ fn ppo_run(args: &TrainArgs, world: World) -> Result<Outcome> {
         }
         let mut config = match &args.config {
             Some(path) => read_config(path)?,
-            None => PpoConfig::default(),
+            None => world.ppo_defaults(),
         };
         if let Some(seed) = args.seed {
             config.seed = seed;

@@ -139,9 +139,16 @@ const MAX_HIDDEN_LAYERS: usize = 64;
 const MAX_HIDDEN_WEIGHTS: usize = 50_000_000;
 
 impl PpoConfig {
-    /// Reads a TOML config; errors say which field is wrong.
+    /// Reads a TOML config; errors say which field is wrong. What it leaves out is
+    /// [`PpoConfig::default`]'s (the paper's Table 1).
     pub fn from_toml(name: &str, text: &str) -> Result<PpoConfig> {
-        let mut config = crate::config::read_config(name, text, PpoConfig::check)?;
+        PpoConfig::from_toml_over(name, text, &PpoConfig::default())
+    }
+
+    /// Reads a TOML config whose left-out fields, in any table, are `defaults`' (a world's
+    /// defaults, `run::ppo::World::ppo_defaults`).
+    pub fn from_toml_over(name: &str, text: &str, defaults: &PpoConfig) -> Result<PpoConfig> {
+        let mut config = crate::config::read_config_over(name, text, defaults, PpoConfig::check)?;
         if let Some(h) = config.horizon.take() {
             config.mdp.horizon = Some(h);
         }
