@@ -485,3 +485,22 @@ def test_acrobot_tip_height_in_the_spec_language():
             obs, _ = env.reset()
     for name, spec in acrobot_task.TASKS.items():
         assert tlc.compile(spec).tasks == ["main"], name
+
+
+@pytest.mark.parametrize("reward", REWARDS)
+def test_a_predicate_that_is_not_a_number_is_an_error_or_a_failure(reward):
+    """A finite observation can still make a predicate NaN (`sqrt` of a negative): read as
+    false, `F !(sqrt(0.25 - x) >= 0)` was paid as success at x = 0.3."""
+    spec = "var x; task main = F !(sqrt(0.25 - x) >= 0);"
+    env = tlc.gym.TemporalLogicWrapper(Rising(), spec, variables={"x": 0}, reward=reward)
+    env.reset(seed=0)
+    assert not any(env.step(0)[2] for _ in range(2))
+    with pytest.raises(tlc.TraceError, match=r"predicate `sqrt\(0.25 - x\) >= 0` is not a number at step 3"):
+        env.step(0)
+    failing = tlc.gym.TemporalLogicWrapper(
+        Rising(), spec, variables={"x": 0}, reward=reward, on_non_finite="fail"
+    )
+    failing.reset(seed=0)
+    failing.step(0), failing.step(0)
+    _, r, terminated, _, info = failing.step(0)
+    assert terminated and not info["success"] and r < -1.0, (r, info)

@@ -472,6 +472,20 @@ impl<E: Env> Mdp<E> {
         }
     }
 
+    /// The first predicate whose value is not a number on observation `obs` (`sqrt` or `log`
+    /// of a negative, 0/0, ∞ − ∞), with its text; it would read as false, so `F !(...)` would
+    /// be paid as success.
+    pub fn nan_predicate(&self, obs: &[f64]) -> Option<(usize, String)> {
+        let mut first: Option<usize> = None;
+        self.values.program.run(obs, |p, _, r| {
+            if r.is_nan() && first.is_none_or(|f| p < f) {
+                first = Some(p);
+            }
+        });
+        let names = self.env.observation_names();
+        first.map(|p| (p, self.preds[p].text(&|v| names[self.var_obs[v.index()]].clone())))
+    }
+
     /// A step that fails the episode whatever the environment did (a caller's verdict, such as
     /// a non-finite observation it chose to end as a failure): the automata stay where they
     /// are, the step pays what entering the trap pays, and the episode terminates.

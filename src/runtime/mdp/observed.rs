@@ -114,12 +114,24 @@ impl ObservedMdp {
         .with_help("fix the simulator, or end such episodes as failures (`on_non_finite=\"fail\"`)")
     }
 
+    /// The error for predicate `text`, not a number at step `step`.
+    fn nan_predicate_error(text: &str, step: usize) -> Error {
+        Error::new(
+            ErrorKind::BadTrace,
+            format!("predicate `{text}` is not a number at step {step}: it has no robustness and is never paid"),
+        )
+        .with_help("check for the square root or log of a negative number, 0/0 or inf - inf on this observation, or end such episodes as failures (`on_non_finite=\"fail\"`)")
+    }
+
     /// Starts an episode at observation `obs` (s_0): every automaton reads it. A var that is
     /// not finite there is an error.
     pub fn reset(&mut self, obs: &[f64]) -> Result<StepEnd> {
         self.check(obs)?;
         if let Some((name, value)) = self.non_finite(obs) {
             return Err(Self::non_finite_error(name, value, 0));
+        }
+        if let Some((_, text)) = self.mdp.nan_predicate(obs) {
+            return Err(Self::nan_predicate_error(&text, 0));
         }
         Ok(self.mdp.reset_with(|env| env.set(obs)))
     }
@@ -130,13 +142,16 @@ impl ObservedMdp {
     /// what the trap pays).
     pub fn step(&mut self, obs: &[f64], fail_on_non_finite: bool) -> Result<Transition> {
         self.check(obs)?;
-        if let Some((name, value)) = self.non_finite(obs) {
-            if !fail_on_non_finite {
-                return Err(Self::non_finite_error(name, value, self.mdp.steps + 1));
-            }
+        let step = self.mdp.steps + 1;
+        let error = match (self.non_finite(obs), self.mdp.nan_predicate(obs)) {
+            (Some((name, value)), _) => Self::non_finite_error(name, value, step),
+            (None, Some((_, text))) => Self::nan_predicate_error(&text, step),
+            (None, None) => return Ok(self.mdp.step(obs, &mut self.rng)),
+        };
+        if fail_on_non_finite {
             return Ok(self.mdp.fail_step());
         }
-        Ok(self.mdp.step(obs, &mut self.rng))
+        Err(error)
     }
 
     /// The augmented MDP (automaton states, observation encoding, guidance).
