@@ -62,7 +62,8 @@ class TemporalLogicWrapper(gymnasium.Wrapper, gymnasium.utils.RecordConstructorA
     that does not grow with the horizon: the trap pays −(R·min(horizon, 1/(1 − gamma)) + 1)
     with ``reward="paper"`` (R = ``rho_max`` flat, ``w·rho_max`` hierarchical), and the
     shaped rewards are bounded by their potential's range. A var that is not finite (a
-    simulator's NaN) raises :class:`tlc.TraceError` naming it and the step; with
+    simulator's NaN), or a predicate that is not a number on the observation (``sqrt`` or
+    ``log`` of a negative), raises :class:`tlc.TraceError` naming it and the step; with
     ``on_non_finite="fail"`` it ends the episode as a failure instead, paid as the trap.
     ``info`` holds ``states_before``, ``states``,
     ``root_edge``, ``sparse``, ``dense`` and ``literal``: the numbers of
