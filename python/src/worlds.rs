@@ -366,6 +366,17 @@ pub(crate) struct ParticleVec {
     obs_size: usize,
     /// The last step's actions (num_envs × 2), as f64.
     actions: Vec<f64>,
+    /// With `record_infos(True)`, what each sub-environment did at the last step.
+    last: Option<Vec<LastStep>>,
+}
+
+/// What a sub-environment did at a vector step, for its `info`: a step (its transition and
+/// the automaton states before and after), a reset (the states it starts in), or both (an
+/// episode that ended and was reset in the same step).
+#[derive(Clone, Default)]
+struct LastStep {
+    step: Option<(Transition, Vec<u32>, Vec<u32>)>,
+    reset: Option<Vec<u32>>,
 }
 
 /// An error unless `shape` is (n, 2).
@@ -446,15 +457,27 @@ impl ParticleVec {
                 succ.as_slice_mut()?,
             )
         };
-        let (envs, a) = (&mut self.envs, &self.actions);
+        let (envs, a, mut record) = (&mut self.envs, &self.actions, self.last.as_mut());
         py.detach(|| {
             for (i, (e, row)) in envs.iter_mut().zip(o.chunks_exact_mut(size)).enumerate() {
                 if e.done {
                     e.mdp.reset(&mut e.rng);
                     e.done = false;
                     e.started = true;
+                    if let Some(rec) = record.as_deref_mut() {
+                        rec[i] =
+                            LastStep { step: None, reset: Some(e.mdp.automaton_states().to_vec()) };
+                    }
                 } else {
                     let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
+                    if let Some(rec) = record.as_deref_mut() {
+                        let (before, after) =
+                            (e.mdp.previous_automaton_states(), e.mdp.automaton_states());
+                        rec[i] = LastStep {
+                            step: Some((t, before.to_vec(), after.to_vec())),
+                            reset: None,
+                        };
+                    }
                     r[i] = t.reward;
                     te[i] = t.end.terminated;
                     tr[i] = t.end.truncated;
@@ -467,6 +490,9 @@ impl ParticleVec {
                         }
                         e.mdp.reset(&mut e.rng);
                         e.done = false;
+                        if let Some(rec) = record.as_deref_mut() {
+                            rec[i].reset = Some(e.mdp.automaton_states().to_vec());
+                        }
                     }
                 }
                 for (y, &x) in row.iter_mut().zip(e.observe()) {
@@ -519,7 +545,7 @@ impl ParticleVec {
         }
         envs.push(first);
         let obs_size = envs[0].buf.len();
-        Ok(ParticleVec { envs, obs_size, actions: Vec::with_capacity(2 * num_envs) })
+        Ok(ParticleVec { envs, obs_size, actions: Vec::with_capacity(2 * num_envs), last: None })
     }
 
     /// Resets every sub-environment, sub-environment i with seed `seeds[i]` (None: its
@@ -532,14 +558,18 @@ impl ParticleVec {
         if seeds.len() != self.envs.len() {
             return Err(usage(format!("{} seeds for {} envs", seeds.len(), self.envs.len())));
         }
-        let (envs, size) = (&mut self.envs, self.obs_size);
+        let (envs, size, mut record) = (&mut self.envs, self.obs_size, self.last.as_mut());
         let out = py.detach(|| {
             let mut out = Vec::with_capacity(envs.len() * size);
-            for (e, s) in envs.iter_mut().zip(seeds) {
+            for (i, (e, s)) in envs.iter_mut().zip(seeds).enumerate() {
                 e.seed(s);
                 e.mdp.reset(&mut e.rng);
                 e.done = false;
                 e.started = true;
+                if let Some(rec) = record.as_deref_mut() {
+                    rec[i] =
+                        LastStep { step: None, reset: Some(e.mdp.automaton_states().to_vec()) };
+                }
                 out.extend(e.observe().iter().map(|&x| x as f32));
             }
             out
@@ -581,6 +611,43 @@ impl ParticleVec {
         // SAFETY: as in `run`: a new array, not seen by Python until it is returned.
         let (obs, rew, term, trunc, succ) = self.run(py, Some(unsafe { last.as_slice_mut()? }))?;
         Ok((obs, rew, term, trunc, succ, last))
+    }
+
+    /// Whether steps record what each sub-environment did, for `last_infos` (off: nothing is
+    /// kept, the step costs what it did).
+    fn record_infos(&mut self, on: bool) {
+        self.last = on.then(|| vec![LastStep::default(); self.envs.len()]);
+    }
+
+    /// Per sub-environment, the info of its last step (the dict `ParticleEnv.step` gives, or
+    /// None when it was reset instead) and of a reset in it (the dict `ParticleEnv.reset`
+    /// gives, or None). Needs `record_infos(True)` before the step.
+    #[allow(clippy::type_complexity)]
+    fn last_infos<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Vec<(Option<Bound<'py, PyDict>>, Option<Bound<'py, PyDict>>)>> {
+        let Some(last) = &self.last else {
+            return Err(usage("last_infos() needs record_infos(True) before the step"));
+        };
+        last.iter()
+            .zip(&self.envs)
+            .map(|(l, e)| {
+                let step = match &l.step {
+                    Some((t, before, after)) => Some(e.report.info(py, t, before, after)?),
+                    None => None,
+                };
+                let reset = match &l.reset {
+                    Some(states) => {
+                        let d = PyDict::new(py);
+                        d.set_item("states", states.clone())?;
+                        Some(d)
+                    }
+                    None => None,
+                };
+                Ok((step, reset))
+            })
+            .collect()
     }
 
     /// The number of sub-environments.

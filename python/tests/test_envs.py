@@ -199,6 +199,18 @@ def test_async_vector_env_runs_tlc_envs_in_subprocesses():
         env.close()
 
 
+def _lockstep(rust, sync, steps, seed):
+    """Steps both vector envs on the same random actions; each step's results, the first four
+    (observations, rewards, terminated, truncated) checked equal."""
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        actions = rng.uniform(-1, 1, (rust.num_envs, 2)).astype(np.float32)
+        r1, r2 = rust.step(actions), sync.step(actions)
+        for x, y in zip(r1[:4], r2[:4]):
+            assert np.array_equal(x, y)
+        yield r1, r2
+
+
 @pytest.mark.parametrize("horizon", [150, 4])
 def test_same_step_autoreset_equals_sync_vector_env(horizon):
     """Issue 27, rows 4 and 5: SAME_STEP autoreset, with `final_obs` and `final_info` as
@@ -211,13 +223,8 @@ def test_same_step_autoreset_equals_sync_vector_env(horizon):
     sync = SyncVectorEnv([lambda: ParticleEnv(horizon=horizon) for _ in range(n)], autoreset_mode=same)
     assert rust.metadata["autoreset_mode"] == same
     assert np.array_equal(rust.reset(seed=5)[0], sync.reset(seed=5)[0])
-    rng = np.random.default_rng(1)
     ended = 0
-    for _ in range(1000):
-        actions = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
-        r1, r2 = rust.step(actions), sync.step(actions)
-        for x, y in zip(r1[:4], r2[:4]):
-            assert np.array_equal(x, y)
+    for r1, r2 in _lockstep(rust, sync, 1000, seed=1):
         done = r1[2] | r1[3]
         i1, i2 = r1[4], r2[4]
         assert ("success" in i1) == ("success" in i2)
@@ -259,3 +266,33 @@ def test_gymnasium_make_vec_reaches_the_rust_vector_env():
 
 def sync_of(n, **kwargs):
     return SyncVectorEnv([lambda: ParticleEnv(**kwargs) for _ in range(n)])
+
+
+def _same_infos(a, b, where):
+    assert sorted(a) == sorted(b), (where, sorted(a), sorted(b))
+    for k in a:
+        if isinstance(a[k], dict):
+            _same_infos(a[k], b[k], f"{where}.{k}")
+        else:
+            x, y = a[k], b[k]
+            same = [np.asarray(u).tolist() for u in x] == [np.asarray(u).tolist() for u in y]
+            assert same and x.dtype == y.dtype, (where, k, x, y)
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_full_infos_equal_sync_vector_envs_key_for_key(mode):
+    """Issue 27, row 5: `make_vec`'s infos held only `success`; with full_infos they are
+    SyncVectorEnv's key for key, resets and ended episodes included, over 1000 steps."""
+    n, horizon = 4, 30
+    rust = tlc.gym.make_vec(
+        "tlc/Particle-v0", n, horizon=horizon, full_infos=True, vector_kwargs={"autoreset_mode": mode}
+    )
+    sync = SyncVectorEnv([lambda: ParticleEnv(horizon=horizon) for _ in range(n)], autoreset_mode=mode)
+    (o1, i1), (o2, i2) = rust.reset(seed=9), sync.reset(seed=9)
+    assert np.array_equal(o1, o2)
+    _same_infos(i1, i2, "reset")
+    ended = 0
+    for step, (r1, r2) in enumerate(_lockstep(rust, sync, 1000, seed=4)):
+        _same_infos(r1[4], r2[4], f"step {step}")
+        ended += int((r1[2] | r1[3]).sum())
+    assert ended >= 4 * n

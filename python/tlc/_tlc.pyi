@@ -318,6 +318,10 @@ class ParticleVec:
     ]:
         """As ``step`` with same-step autoreset: an episode that ends is reset at once; the
         sixth array holds, in its row, the last observation of that episode."""
+    def record_infos(self, on: bool) -> None:
+        """Whether steps and resets record each sub-environment's info for ``last_infos``."""
+    def last_infos(self) -> List[Tuple[Optional[Dict[str, Any]], Optional[Dict[str, Any]]]]:
+        """Per sub-environment, the info of its last step (or None) and of a reset in it (or None)."""
     @property
     def num_envs(self) -> int: ...
     @property

@@ -306,7 +306,10 @@ class ParticleVectorEnv(VectorEnv):
     masks ``_final_obs``, ``_final_info``), the ended sub-environment's own entry being its
     reset's (no ``success``), as Gymnasium 1.x's ``SyncVectorEnv`` gives them.
     ``gymnasium.make_vec("tlc/Particle-v0", ...)`` builds this env (the id's vector entry
-    point); ``vectorization_mode="sync"`` gives Gymnasium's copies of ``ParticleEnv``.
+    point); ``vectorization_mode="sync"`` gives Gymnasium's copies of ``ParticleEnv``. With
+    ``full_infos=True`` the infos are ``SyncVectorEnv``'s key for key (``states_before``,
+    ``states``, ``root_edge``, ``sparse``, ``dense``, ``literal``, ``success``, and the resets'
+    ``states``), at the cost of Python objects per sub-environment and step.
     ``reset(seed=s)`` seeds sub-environment i with ``s + i`` (as ``SyncVectorEnv`` does), so
     its episodes are those of ``ParticleEnv`` reset with ``seed=s + i``. ``infos`` holds
     ``success`` (the root accepted at this step). Keyword arguments are ``ParticleEnv``'s.
@@ -333,6 +336,7 @@ class ParticleVectorEnv(VectorEnv):
         guidance: bool = False,
         render_mode: Optional[str] = None,
         autoreset_mode: Union[AutoresetMode, str] = AutoresetMode.NEXT_STEP,
+        full_infos: bool = False,
     ) -> None:
         kwargs = dict(locals())
         kwargs.pop("self")
@@ -378,6 +382,8 @@ class ParticleVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self._ones = np.ones(self.num_envs, dtype=bool)
         self._shape = (self.num_envs, 2)
+        self._full_infos = bool(full_infos)
+        self._vec.record_infos(self._full_infos)
 
     def reset(
         self,
@@ -393,7 +399,12 @@ class ParticleVectorEnv(VectorEnv):
             seeds = [None if s is None else int(s) for s in seed]
         if isinstance(seed, (int, np.integer)):
             super().reset(seed=int(seed))
-        return self._vec.reset(seeds), {}
+        obs = self._vec.reset(seeds)
+        infos: Dict[str, Any] = {}
+        if self._full_infos:
+            for i, (_, reset_info) in enumerate(self._vec.last_infos()):
+                infos = self._add_info(infos, reset_info or {}, i)
+        return obs, infos
 
     def step(
         self, actions: Any
@@ -414,8 +425,12 @@ class ParticleVectorEnv(VectorEnv):
                 )
         if not self._same_step:
             obs, rewards, terminated, truncated, success = self._vec.step(a)
+            if self._full_infos:
+                return obs, rewards, terminated, truncated, self._recorded_infos(None)
             return obs, rewards, terminated, truncated, {"success": success, "_success": self._ones}
         obs, rewards, terminated, truncated, success, last = self._vec.step_same(a)
+        if self._full_infos:
+            return obs, rewards, terminated, truncated, self._recorded_infos(last)
         ended = terminated | truncated
         # as SyncVectorEnv: an ended sub-environment's info is its reset's (no `success`), the
         # ended step's is in final_info
@@ -431,6 +446,21 @@ class ParticleVectorEnv(VectorEnv):
             infos["final_info"] = {"success": success & ended, "_success": ended}
             infos["_final_info"] = ended
         return obs, rewards, terminated, truncated, infos
+
+    def _recorded_infos(self, last: Optional[npt.NDArray[np.float32]]) -> Dict[str, Any]:
+        """``full_infos``: every sub-environment's info as ``ParticleEnv`` gives it, gathered
+        as ``SyncVectorEnv`` gathers them (``VectorEnv._add_info``), so key for key the same:
+        a reset's info where a sub-environment was reset, and in SAME_STEP mode the ended
+        episode's last observation and info under ``final_obs`` and ``final_info``."""
+        infos: Dict[str, Any] = {}
+        for i, (step_info, reset_info) in enumerate(self._vec.last_infos()):
+            if step_info is not None and reset_info is not None and last is not None:
+                infos = self._add_info(infos, {"final_obs": last[i], "final_info": step_info}, i)
+                infos = self._add_info(infos, reset_info, i)
+            else:
+                info = step_info if step_info is not None else reset_info
+                infos = self._add_info(infos, info or {}, i)
+        return infos
 
     @property
     def automaton_sizes(self) -> List[int]:
