@@ -1,6 +1,6 @@
 //! A stable-Rust, in-process mutation fuzzer for the targets of `tools/fuzz` (which need
-//! cargo-fuzz and a nightly-only libFuzzer build): the same checks as
-//! `tools/fuzz/fuzz_targets/*.rs`, run on random mutations of the corpus (byte edits, tokens
+//! cargo-fuzz and a nightly-only libFuzzer build): the same checks (`tools/fuzz/checks.rs`,
+//! which both include), run on random mutations of the corpus (byte edits, tokens
 //! of the target's language, splices of two inputs), with no coverage feedback. A panic is
 //! caught and its input saved under `tools/fuzz/artifacts/TARGET/`; the input being run is
 //! kept in `artifacts/TARGET/current` so that an abort (a stack overflow) leaves it behind; an
@@ -22,161 +22,8 @@ use std::time::{Duration, Instant};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
-use tlc::artifact::Artifact;
-use tlc::automaton::{shortest_difference, Automaton, Monitor};
-use tlc::hoa::{parse_hoa, to_dfa, to_hoa, Reading};
-use tlc::lomap::{from_lomap, to_lomap, write, LomapFormat};
-use tlc::span::Source;
-use tlc::syntax::spot::NextReading;
-
-/// `spec_parse.rs`
-fn spec_parse(text: &str) {
-    let src = Source::new("fuzz.tl", text);
-    match tlc::load_spec(&src, &[]) {
-        Ok(spec) => {
-            for task in spec.tasks() {
-                let _ = spec.formula_text(&task.formula);
-            }
-        }
-        Err(e) => {
-            let _ = e.render();
-        }
-    }
-    match tlc::load_formula(&Source::new("<formula>", text)) {
-        Ok(spec) => {
-            for task in spec.tasks() {
-                let _ = spec.formula_text(&task.formula);
-            }
-        }
-        Err(e) => {
-            let _ = e.render();
-        }
-    }
-}
-
-/// `formula_roundtrip.rs`
-fn formula_roundtrip(text: &str) {
-    let Ok(spec) = tlc::load_formula(&Source::new("<formula>", text)) else {
-        return;
-    };
-    let printed = spec.formula_text(&spec.tasks()[0].formula);
-    let again = match tlc::load_formula(&Source::new("<printed>", printed.as_str())) {
-        Ok(again) => again,
-        Err(e) => panic!(
-            "printed formula does not load again\ninput:   {text:?}\nprinted: {printed:?}\n{}",
-            e.render()
-        ),
-    };
-    let reprinted = again.formula_text(&again.tasks()[0].formula);
-    assert_eq!(printed, reprinted, "printing is not a fixpoint\ninput:   {text:?}");
-}
-
-/// `spot_parse.rs`
-fn spot_parse(text: &str) {
-    for x in [NextReading::Strong, NextReading::Weak] {
-        let spec = match tlc::load_spot_formula(&Source::new("fuzz.spot", text), x) {
-            Ok(spec) => spec,
-            Err(e) => {
-                let _ = e.render();
-                continue;
-            }
-        };
-        let printed = spec.formula_text(&spec.tasks()[0].formula);
-        let again = tlc::load_formula(&Source::new("printed", printed.as_str()))
-            .unwrap_or_else(|e| panic!("`{printed}` does not load again\n{}", e.render()));
-        assert_eq!(again.formula_text(&again.tasks()[0].formula), printed);
-        if let Err(e) = Artifact::compile(&spec, &[], spec.root().unwrap(), false, 2_000) {
-            let _ = e.render();
-        }
-    }
-}
-
-/// `hoa_parse.rs`
-fn hoa_parse(text: &str) {
-    let automata = match parse_hoa(&Source::new("fuzz.hoa", text)) {
-        Ok(automata) => automata,
-        Err(e) => {
-            let _ = e.render();
-            return;
-        }
-    };
-    for aut in &automata {
-        for reading in [Reading::Auto, Reading::Finite, Reading::Buchi] {
-            match to_dfa(aut, reading, 2_000) {
-                Ok(dfa) => {
-                    let a = Automaton::new(&dfa);
-                    let again = parse_hoa(&Source::new("emitted.hoa", to_hoa("x", &a, &aut.aps)))
-                        .expect("tlc's own HOA output parses");
-                    assert_eq!(again.len(), 1);
-                }
-                Err(e) => {
-                    let _ = e.render();
-                }
-            }
-        }
-    }
-}
-
-/// `lomap_load.rs`
-fn lomap_load(text: &str) {
-    let (names, nfa) = match from_lomap(&Source::new("fuzz.yaml", text)) {
-        Ok(read) => read,
-        Err(e) => {
-            let _ = e.render();
-            return;
-        }
-    };
-    let dfa = match nfa.determinize(2_000) {
-        Ok(dfa) => dfa,
-        Err(e) => {
-            let _ = e.render();
-            return;
-        }
-    };
-    let a = Automaton::new(&dfa);
-    let value = to_lomap("fuzz", &a, &names).expect("at most 12 atoms were read");
-    for format in [LomapFormat::Yaml, LomapFormat::Json] {
-        let written = write(&value, format);
-        let (again, nfa) = from_lomap(&Source::new("written", written.as_str()))
-            .unwrap_or_else(|e| panic!("tlc's own Lomap file does not read\n{}", e.render()));
-        let b = nfa.determinize(2_000).expect("the same size");
-        let (_, word) = shortest_difference(a.dfa(), &names, &b, &again);
-        assert_eq!(word, None, "written and read again: another language");
-    }
-}
-
-/// `artifact_load.rs`
-fn artifact_load(text: &str) {
-    let art = match Artifact::from_json(&Source::new("fuzz.json", text)) {
-        Ok(art) => art,
-        Err(e) => {
-            let _ = e.render();
-            return;
-        }
-    };
-    let written = art.to_json();
-    let again = match Artifact::from_json(&Source::new("written.json", written.as_str())) {
-        Ok(again) => again,
-        Err(e) => panic!("the written artifact does not load again\n{}", e.render()),
-    };
-    assert_eq!(art, again, "the written artifact loads as a different artifact");
-    match art.spec() {
-        Ok(spec) => {
-            for task in spec.tasks() {
-                let _ = spec.formula_text(&task.formula);
-            }
-        }
-        Err(e) => {
-            let _ = e.render();
-        }
-    }
-    let automata = art.automata();
-    let mut monitor = Monitor::new(&automata, art.root.index());
-    for _ in 0..4 {
-        let _ = monitor.step(|_| false);
-    }
-    let _ = monitor.is_accepting();
-}
+#[path = "../tools/fuzz/checks.rs"]
+mod checks;
 
 /// Tokens of each target's language, inserted by the mutator.
 fn tokens(target: &str) -> Vec<&'static str> {
@@ -414,12 +261,12 @@ fn main() {
     let seconds: u64 = args.get(2).and_then(|s| s.parse().ok()).expect("SECONDS");
     let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let run: fn(&str) = match target.as_str() {
-        "spec_parse" => spec_parse,
-        "formula_roundtrip" => formula_roundtrip,
-        "spot_parse" => spot_parse,
-        "hoa_parse" => hoa_parse,
-        "lomap_load" => lomap_load,
-        "artifact_load" => artifact_load,
+        "spec_parse" => checks::spec_parse,
+        "formula_roundtrip" => checks::formula_roundtrip,
+        "spot_parse" => checks::spot_parse,
+        "hoa_parse" => checks::hoa_parse,
+        "lomap_load" => checks::lomap_load,
+        "artifact_load" => checks::artifact_load,
         other => panic!("unknown target {other}"),
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/fuzz");

@@ -3,26 +3,13 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use tlc::span::Source;
+
+#[path = "../checks.rs"]
+#[allow(dead_code)]
+mod checks;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let Ok(spec) = tlc::load_formula(&Source::new("<formula>", text)) else {
-        return;
-    };
-    let printed = spec.formula_text(&spec.tasks()[0].formula);
-    let again = match tlc::load_formula(&Source::new("<printed>", printed.as_str())) {
-        Ok(again) => again,
-        Err(e) => panic!(
-            "printed formula does not load again\ninput:   {text:?}\nprinted: {printed:?}\n{}",
-            e.render()
-        ),
-    };
-    let reprinted = again.formula_text(&again.tasks()[0].formula);
-    assert_eq!(
-        printed, reprinted,
-        "printing is not a fixpoint\ninput:   {text:?}\nprinted: {printed:?}\nreprinted: {reprinted:?}"
-    );
+    if let Ok(text) = std::str::from_utf8(data) {
+        checks::formula_roundtrip(text);
+    }
 });

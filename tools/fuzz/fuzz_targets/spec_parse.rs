@@ -3,32 +3,13 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use tlc::span::Source;
+
+#[path = "../checks.rs"]
+#[allow(dead_code)]
+mod checks;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let src = Source::new("fuzz.tl", text);
-    match tlc::load_spec(&src, &[]) {
-        Ok(spec) => {
-            for task in spec.tasks() {
-                let _ = spec.formula_text(&task.formula);
-            }
-        }
-        Err(e) => {
-            let _ = e.render();
-        }
-    }
-    let src = Source::new("<formula>", text);
-    match tlc::load_formula(&src) {
-        Ok(spec) => {
-            for task in spec.tasks() {
-                let _ = spec.formula_text(&task.formula);
-            }
-        }
-        Err(e) => {
-            let _ = e.render();
-        }
+    if let Ok(text) = std::str::from_utf8(data) {
+        checks::spec_parse(text);
     }
 });
