@@ -379,6 +379,13 @@ struct LastStep {
     reset: Option<Vec<u32>>,
 }
 
+impl LastStep {
+    /// A reset into automaton states `states`.
+    fn reset(states: &[u32]) -> LastStep {
+        LastStep { step: None, reset: Some(states.to_vec()) }
+    }
+}
+
 /// An error unless `shape` is (n, 2).
 fn check_actions(shape: &[usize], n: usize) -> PyResult<()> {
     if shape != [n, 2] {
@@ -465,8 +472,7 @@ impl ParticleVec {
                     e.done = false;
                     e.started = true;
                     if let Some(rec) = record.as_deref_mut() {
-                        rec[i] =
-                            LastStep { step: None, reset: Some(e.mdp.automaton_states().to_vec()) };
+                        rec[i] = LastStep::reset(e.mdp.automaton_states());
                     }
                 } else {
                     let t = e.mdp.step(&[a[2 * i], a[2 * i + 1]], &mut e.rng);
@@ -567,8 +573,7 @@ impl ParticleVec {
                 e.done = false;
                 e.started = true;
                 if let Some(rec) = record.as_deref_mut() {
-                    rec[i] =
-                        LastStep { step: None, reset: Some(e.mdp.automaton_states().to_vec()) };
+                    rec[i] = LastStep::reset(e.mdp.automaton_states());
                 }
                 out.extend(e.observe().iter().map(|&x| x as f32));
             }

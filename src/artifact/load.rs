@@ -297,7 +297,9 @@ impl Loader<'_> {
                     .enumerate()
                     .map(|(i, a)| sub(a, &format!("call.args[{i}]")))
                     .collect::<Result<Vec<_>>>()?;
-                if args.is_empty() || (f.is_unary() && args.len() != 1) {
+                // the arities the parser allows, from its table of functions
+                let arity = crate::syntax::FUNCTIONS.iter().find(|(n, _, _)| n == name);
+                if !arity.is_some_and(|&(_, min, max)| (min..=max).contains(&args.len())) {
                     return Err((self.bad)(
                         &format!("{path}.call.args"),
                         format!("wrong number of arguments for `{name}`"),

@@ -58,11 +58,6 @@ impl Func {
         }
     }
 
-    /// Whether the function takes exactly one argument.
-    pub fn is_unary(self) -> bool {
-        !matches!(self, Func::Min | Func::Max | Func::Norm)
-    }
-
     /// Applies the function.
     pub fn apply(self, args: impl Iterator<Item = f64>) -> f64 {
         let mut args = args;

@@ -187,7 +187,7 @@ pub fn train_ppo(
 }
 
 /// The horizon a run uses, written into its config (so that `config.toml` says it).
-fn resolve_horizon(config: &mut PpoConfig, world: World) {
+pub(super) fn resolve_horizon(config: &mut PpoConfig, world: World) {
     let h = config.horizon.take().unwrap_or(world.horizon());
     config.mdp.horizon.get_or_insert(h);
 }

@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use super::grid::{train_grid, GridConfig};
 use super::metrics::read_curve;
-use super::ppo::{train_ppo, World};
+use super::ppo::{resolve_horizon, train_ppo, World};
 use super::write_atomic;
 use crate::artifact::Artifact;
 use crate::error::{Error, ErrorKind, Result};
@@ -231,28 +231,36 @@ impl Job<'_> {
         ))
     }
 
+    /// The Q-learning config this job trains with: the settings' with the job's seed.
+    fn grid_config(&self) -> GridConfig {
+        GridConfig { seed: self.seed, ..self.grid.expect("read for q").clone() }
+    }
+
+    /// The PPO config this job trains with: the settings' with the job's seed, on one thread
+    /// (the study runs in parallel already; results do not depend on threads).
+    fn ppo_config(&self) -> PpoConfig {
+        PpoConfig { seed: self.seed, threads: 1, ..self.ppo.expect("read for ppo").clone() }
+    }
+
     /// Whether the run in `dir` was trained with the config this job would use (a suite or
-    /// defaults edited since are trained anew, not read back stale).
+    /// defaults edited since are trained anew, not read back stale). A run saves the horizon
+    /// it used, where the config may leave it to the world.
     fn trained_as_now(&self, dir: &Path) -> bool {
         let Ok(text) = std::fs::read_to_string(dir.join("config.toml")) else { return false };
         let name = dir.join("config.toml").display().to_string();
+        let world = self.task.world;
         match self.settings.learner {
             Learner::Q => {
                 let Ok(mut saved) = GridConfig::from_toml(&name, &text) else { return false };
-                let mut now = self.grid.expect("read for q").clone();
-                now.seed = self.seed;
-                // a run saves the horizon it used; the config may leave it to the world
-                now.mdp.horizon = now.mdp.horizon.or(Some(self.task.world.horizon()));
-                saved.mdp.horizon = saved.mdp.horizon.or(Some(self.task.world.horizon()));
+                let mut now = self.grid_config();
+                now.mdp.horizon = now.mdp.horizon.or(Some(world.horizon()));
+                saved.mdp.horizon = saved.mdp.horizon.or(Some(world.horizon()));
                 saved == now
             }
             Learner::Ppo => {
                 let Ok(saved) = PpoConfig::from_toml(&name, &text) else { return false };
-                let mut now = self.ppo.expect("read for ppo").clone();
-                now.seed = self.seed;
-                now.threads = 1;
-                let h = now.horizon.take().unwrap_or(self.task.world.horizon());
-                now.mdp.horizon.get_or_insert(h);
+                let mut now = self.ppo_config();
+                resolve_horizon(&mut now, world);
                 saved == now
             }
         }
@@ -266,16 +274,10 @@ impl Job<'_> {
             let _ = std::fs::remove_dir_all(&dir);
             match self.settings.learner {
                 Learner::Q => {
-                    let mut config = self.grid.expect("read for q").clone();
-                    config.seed = self.seed;
-                    train_grid(self.artifact, root, &config, &dir, None, |_| {})?;
+                    train_grid(self.artifact, root, &self.grid_config(), &dir, None, |_| {})?;
                 }
                 Learner::Ppo => {
-                    let mut config = self.ppo.expect("read for ppo").clone();
-                    config.seed = self.seed;
-                    // the study runs in parallel already; results do not depend on threads
-                    config.threads = 1;
-                    let world = self.task.world;
+                    let (world, config) = (self.task.world, self.ppo_config());
                     train_ppo(world, &config, self.artifact, root, &dir, false, &mut |_| {})?;
                 }
             }
